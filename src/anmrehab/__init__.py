@@ -1,0 +1,15 @@
+"""anmrehab: the artificial neuromolecular (ANM) system for robot-assisted rehabilitation.
+
+An open implementation of Chen & Cheng, "Application of Artificial Neuromolecular System in
+Robotic Arm Control to Assist Progressive Rehabilitation for Upper Extremity Stroke Patients",
+*Actuators* 2024, 13(9), 362.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("anmrehab")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0.0.0+unknown"
+
+__all__ = ["__version__"]

@@ -1,0 +1,50 @@
+"""Named errors. Every error says what is wrong and what to do about it.
+
+The command line catches :class:`AnmRehabError` and prints its message on one line of stderr,
+with exit status 2 and no traceback.
+"""
+
+from __future__ import annotations
+
+
+class AnmRehabError(Exception):
+    """Base class of every error this package raises on purpose."""
+
+
+class TrajectoryError(AnmRehabError, ValueError):
+    """A trajectory (in memory or in a file) is malformed.
+
+    ``path`` is the file, if any; ``line`` is the 1-based line number in the file (the header is
+    line 1), if the problem has one.
+    """
+
+    def __init__(self, message: str, *, path: str | None = None, line: int | None = None):
+        self.path = path
+        self.line = line
+        where = ""
+        if path is not None:
+            where = f"{path}"
+            if line is not None:
+                where += f", line {line}"
+            where += ": "
+        super().__init__(where + message)
+
+
+class ShapeError(AnmRehabError, ValueError):
+    """An array has the wrong shape or dimension."""
+
+
+class OptionError(AnmRehabError, ValueError):
+    """An option or parameter is out of range or unknown."""
+
+
+class CheckpointError(AnmRehabError):
+    """A checkpoint cannot be used: wrong format version, other parameters, truncated or corrupt."""
+
+
+class DatasetError(AnmRehabError):
+    """A dataset folder is missing, malformed, or lacks what was asked for."""
+
+
+class MissingExtraError(AnmRehabError, ImportError):
+    """An optional dependency is not installed; the message names the extra to install."""

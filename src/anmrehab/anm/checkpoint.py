@@ -1,0 +1,179 @@
+"""Checkpoints: the learner's whole state, written out.
+
+Format (``FORMAT_VERSION`` 1): a NumPy ``.npz`` archive (a zip file) holding
+
+- ``meta``: a JSON string with ``format`` (``"anmrehab-anm-checkpoint"``), ``format_version``,
+  ``anmrehab_version``, ``params`` (every :class:`ANMParams` field), ``params_digest``,
+  ``task_name``, ``cycle``, ``elite_fitness``, ``history_fitness``, ``history_level``,
+  ``carry_over``, ``rng`` (the bit generator's name and state) and ``digest``;
+- the arrays ``genome_<field>`` (S, M, G, G), ``raster`` (S, M, T), ``elite_<field>`` (M, G, G),
+  ``elite_raster`` (M, T), ``masks`` (H, M), ``mask`` (M,) and ``input_lines`` (N, 3).
+
+``digest`` is a SHA-256 over every array's bytes and the rest of ``meta``; a file whose digest
+does not match is refused as corrupt. Files are written atomically.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import math
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from anmrehab.anm.genome import FIELDS, Genome
+from anmrehab.anm.params import ANMParams
+from anmrehab.atomic import atomic_write_bytes
+from anmrehab.errors import CheckpointError
+
+__all__ = ["FORMAT", "FORMAT_VERSION", "load_checkpoint", "save_checkpoint"]
+
+FORMAT = "anmrehab-anm-checkpoint"
+FORMAT_VERSION = 1
+
+
+def _arrays(state) -> dict[str, np.ndarray]:
+    out = {}
+    for f in FIELDS:
+        out[f"genome_{f}"] = getattr(state.genome, f)
+        out[f"elite_{f}"] = getattr(state.elite, f)
+    out["raster"] = state.raster
+    out["elite_raster"] = state.elite_raster
+    out["masks"] = state.masks
+    out["mask"] = state.mask
+    out["input_lines"] = state.input_lines
+    return out
+
+
+def _digest(arrays: dict[str, np.ndarray], meta: dict) -> str:
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(name.encode())
+        h.update(str(a.dtype).encode())
+        h.update(str(a.shape).encode())
+        h.update(a.tobytes())
+    body = {k: v for k, v in meta.items() if k != "digest"}
+    h.update(json.dumps(body, sort_keys=True).encode())
+    return h.hexdigest()
+
+
+def _float(x: float):
+    return x if math.isfinite(x) else str(x)
+
+
+def save_checkpoint(path, state, params: ANMParams, *, task_name: str = "") -> Path:
+    """Write ``state`` and ``params`` to ``path`` (atomic; parent folders are created)."""
+    from anmrehab import __version__
+
+    arrays = _arrays(state)
+    meta = {
+        "format": FORMAT,
+        "format_version": FORMAT_VERSION,
+        "anmrehab_version": __version__,
+        "params": params.to_dict(),
+        "params_digest": params.digest(),
+        "task_name": task_name,
+        "cycle": int(state.cycle),
+        "elite_fitness": _float(float(state.elite_fitness)),
+        "history_fitness": [_float(float(x)) for x in state.history_fitness],
+        "history_level": list(state.history_level),
+        "carry_over": [[int(c), _float(float(v))] for c, v in state.carry_over],
+        "rng": state.rng.bit_generator.state,
+    }
+    meta["digest"] = _digest(arrays, meta)
+    buf = io.BytesIO()
+    np.savez_compressed(buf, meta=np.array(json.dumps(meta)), **arrays)
+    return atomic_write_bytes(path, buf.getvalue())
+
+
+def _unfloat(x) -> float:
+    return float(x)
+
+
+def read_meta(path) -> dict:
+    """The ``meta`` record of a checkpoint, checked for format and version only."""
+    return _open(path)[0]
+
+
+def _open(path):
+    p = Path(path)
+    if not p.is_file():
+        raise CheckpointError(f"{path}: no such checkpoint file")
+    try:
+        with np.load(p, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+    except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError, zipfile.LargeZipFile,
+            RuntimeError) as exc:
+        raise CheckpointError(
+            f"{path}: truncated or corrupt checkpoint ({type(exc).__name__}: {exc}); "
+            "use another checkpoint or start afresh"
+        ) from None
+    except Exception as exc:  # zlib.error and friends from a damaged member
+        raise CheckpointError(
+            f"{path}: truncated or corrupt checkpoint ({type(exc).__name__}: {exc})"
+        ) from None
+    if "meta" not in data:
+        raise CheckpointError(f"{path}: not an anmrehab checkpoint (no meta record)")
+    try:
+        meta = json.loads(str(data.pop("meta")))
+    except json.JSONDecodeError:
+        raise CheckpointError(f"{path}: corrupt checkpoint (meta is not JSON)") from None
+    if meta.get("format") != FORMAT:
+        raise CheckpointError(f"{path}: not an anmrehab checkpoint (format {meta.get('format')!r})")
+    if meta.get("format_version") != FORMAT_VERSION:
+        raise CheckpointError(
+            f"{path}: checkpoint format version {meta.get('format_version')!r}, this anmrehab "
+            f"reads version {FORMAT_VERSION}; re-create it with anmrehab "
+            f"{meta.get('anmrehab_version', '?')} or start afresh"
+        )
+    return meta, data
+
+
+def load_checkpoint(path, params: ANMParams | None = None):
+    """Read a checkpoint; return ``(state, params)``.
+
+    Raises :class:`CheckpointError` for a missing, truncated or corrupt file, another format
+    version, or (when ``params`` is given) parameters that differ from the checkpoint's.
+    """
+    from anmrehab.anm.evolution import ANMState
+
+    meta, data = _open(path)
+    if meta.get("digest") != _digest(data, meta):
+        raise CheckpointError(f"{path}: corrupt checkpoint (its digest does not match)")
+    try:
+        stored = ANMParams.from_dict(meta["params"])
+    except Exception as exc:
+        raise CheckpointError(f"{path}: checkpoint parameters are unreadable ({exc})") from None
+    if params is not None and params != stored:
+        diff = ", ".join(f"{k}: checkpoint {a!r} vs asked {b!r}"
+                         for k, (a, b) in stored.diff(params).items())
+        raise CheckpointError(
+            f"{path}: made with other parameters ({diff}); run with the checkpoint's "
+            "parameters or start afresh"
+        )
+    rng_state = meta["rng"]
+    try:
+        bitgen = getattr(np.random, rng_state["bit_generator"])()
+        bitgen.state = rng_state
+    except Exception as exc:
+        raise CheckpointError(f"{path}: the saved random generator is unusable ({exc})") from None
+    state = ANMState(
+        genome=Genome(*(data[f"genome_{f}"] for f in FIELDS)),
+        raster=data["raster"],
+        elite=Genome(*(data[f"elite_{f}"] for f in FIELDS)),
+        elite_raster=data["elite_raster"],
+        elite_fitness=_unfloat(meta["elite_fitness"]),
+        masks=data["masks"],
+        mask=data["mask"],
+        cycle=int(meta["cycle"]),
+        input_lines=data["input_lines"],
+        rng=np.random.Generator(bitgen),
+        history_fitness=[_unfloat(x) for x in meta["history_fitness"]],
+        history_level=list(meta["history_level"]),
+        carry_over=[(int(c), _unfloat(v)) for c, v in meta.get("carry_over", [])],
+    )
+    return state, stored

@@ -1,0 +1,314 @@
+"""One cytoskeletal neuron: a 2-D cellular automaton on a wrap-around grid (SPEC §1.2).
+
+Two implementations of the same rules:
+
+- :func:`simulate_neuron_reference`, readable NumPy/Python, the specification;
+- :func:`simulate_population`, a numba kernel that simulates many neurons (all subnets, all
+  neurons, or only those a mutation touched) for one presentation of the input.
+
+A test holds the two to identical spike trains on random genomes and inputs.
+
+Rules, for a site ``s`` of type k ∈ {1 C1, 2 C2, 3 C3} activated at step t:
+
+- ignored if ``s`` is refractory (it was activated in the last ``refractory_site`` steps);
+  an ignored activation leaves the site's energy as it is;
+- otherwise ``s`` becomes refractory, its energy is cleared, and:
+  - if ``s`` holds a readout enzyme the neuron fires at t, unless it fired in the last
+    ``refractory_neuron`` steps;
+  - each vertical neighbour (r ± 1, wrapping) of the same type k is activated at t + d_k;
+  - each neighbour linked by a MAP and of a different non-empty type receives energy E_k at t + 1.
+
+Within a step: energy decays by 1 (never below 0), then the energy arriving through MAPs is
+added; then all of the step's activations are gathered (scheduled same-type activations, readin
+enzymes on the active input lines, sites whose energy reached their type's threshold) and
+processed. Every effect of an activation lands at t + 1 or later.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+__all__ = ["simulate_neuron_reference", "simulate_population", "simulate_population_parallel"]
+
+
+# ----------------------------------------------------------------------------- reference
+def _map_neighbours(map_h: np.ndarray, map_v: np.ndarray, r: int, c: int):
+    """Sites linked to (r, c) by a MAP, with wrap-around (one entry per edge)."""
+    g = map_h.shape[0]
+    out = []
+    if map_h[r, c]:
+        out.append((r, (c + 1) % g))
+    if map_h[r, (c - 1) % g]:
+        out.append((r, (c - 1) % g))
+    if map_v[r, c]:
+        out.append(((r + 1) % g, c))
+    if map_v[(r - 1) % g, c]:
+        out.append(((r - 1) % g, c))
+    return out
+
+
+def simulate_neuron_reference(
+    ctype: np.ndarray,
+    map_h: np.ndarray,
+    map_v: np.ndarray,
+    readin: np.ndarray,
+    readout: np.ndarray,
+    input_lines: np.ndarray,
+    *,
+    delta_in: int,
+    n_steps: int,
+    delays=(3, 2, 1),
+    energies=(3, 2, 1),
+    thresholds=(3, 2, 1),
+    refractory_site: int = 8,
+    refractory_neuron: int = 4,
+) -> np.ndarray:
+    """Simulate one neuron for one presentation; return its firing times (int array).
+
+    ``ctype``, ``map_h``, ``map_v``, ``readin`` and ``readout`` are (G, G) arrays of one
+    neuron's genome; ``input_lines`` is (N, 3): the line active on each axis for input point k,
+    which is presented at step ``k * delta_in``.
+    """
+    g = ctype.shape[0]
+    n_points = input_lines.shape[0]
+    refractory_until = np.full((g, g), -1, dtype=np.int64)  # last step a site is refractory
+    energy = np.zeros((g, g), dtype=np.int64)
+    arriving = np.zeros((g, g), dtype=np.int64)  # MAP energy that lands at the next step
+    scheduled: dict[int, set] = {}  # step -> same-type activations that land then
+    last_fire = -(10**9)
+    spikes = []
+    for t in range(n_steps):
+        # 1. energy decays by 1, then the energy sent through MAPs at t - 1 arrives
+        energy = np.maximum(energy - 1, 0) + arriving
+        arriving = np.zeros((g, g), dtype=np.int64)
+        # 2. gather every activation of this step
+        activations = set(scheduled.pop(t, set()))
+        k_point, rem = divmod(t, delta_in)
+        if rem == 0 and k_point < n_points:
+            active = set(int(x) for x in input_lines[k_point])
+            for r in range(g):
+                for c in range(g):
+                    if ctype[r, c] != 0 and readin[r, c] >= 0 and int(readin[r, c]) in active:
+                        activations.add((r, c))
+        for r in range(g):
+            for c in range(g):
+                k = ctype[r, c]
+                if k != 0 and energy[r, c] >= thresholds[k - 1]:
+                    activations.add((r, c))
+        # 3. process them; every effect lands at t + 1 or later
+        fired = False
+        for r, c in sorted(activations):
+            if t <= refractory_until[r, c]:
+                continue  # refractory: ignored, and the energy stays
+            refractory_until[r, c] = t + refractory_site
+            energy[r, c] = 0
+            k = int(ctype[r, c])
+            if readout[r, c]:
+                fired = True
+            for nr in ((r - 1) % g, (r + 1) % g):  # same-type propagation along the column
+                if ctype[nr, c] == k:
+                    scheduled.setdefault(t + delays[k - 1], set()).add((nr, c))
+            for nr, nc in _map_neighbours(map_h, map_v, r, c):  # energy through MAPs
+                kk = ctype[nr, nc]
+                if kk != 0 and kk != k:
+                    arriving[nr, nc] += energies[k - 1]
+        if fired and t - last_fire > refractory_neuron:
+            spikes.append(t)
+            last_fire = t
+    return np.asarray(spikes, dtype=np.int64)
+
+
+# ----------------------------------------------------------------------------- numba kernel
+@njit(cache=True, nogil=True)
+def _simulate_one(ctype, map_h, map_v, readin, readout, input_lines, delta_in, n_steps,
+                  delays, energies, thresholds, refractory_site, refractory_neuron, out):
+    """Event-driven simulation of one neuron; writes 1 into ``out[t]`` for each firing."""
+    g = ctype.shape[0]
+    ns = g * g
+    n_points = input_lines.shape[0]
+    dmax = 1
+    for i in range(3):
+        if delays[i] > dmax:
+            dmax = delays[i]
+    n_slots = dmax + 1
+
+    kind = np.empty(ns, np.int64)
+    ro = np.zeros(ns, np.bool_)
+    enz_site = np.empty(ns, np.int64)
+    enz_line = np.empty(ns, np.int64)
+    n_enz = 0
+    for r in range(g):
+        for c in range(g):
+            s = r * g + c
+            kind[s] = ctype[r, c]
+            ro[s] = readout[r, c]
+            if ctype[r, c] != 0 and readin[r, c] >= 0:
+                enz_site[n_enz] = s
+                enz_line[n_enz] = readin[r, c]
+                n_enz += 1
+
+    refractory_until = np.full(ns, -1, np.int64)
+    energy = np.zeros(ns, np.int64)
+    charged = np.empty(ns, np.int64)
+    is_charged = np.zeros(ns, np.bool_)
+    n_charged = 0
+    incoming = np.zeros(ns, np.int64)
+    inc_list = np.empty(ns, np.int64)
+    inc_flag = np.zeros(ns, np.bool_)
+    n_inc = 0
+    pend_flag = np.zeros((n_slots, ns), np.bool_)
+    pend_list = np.empty((n_slots, ns), np.int64)
+    n_pend = np.zeros(n_slots, np.int64)
+    acts = np.empty(3 * ns + 8, np.int64)
+    last_fire = -(10**9)
+    last_input_step = (n_points - 1) * delta_in
+
+    for t in range(n_steps):
+        # 1. decay, then arrivals
+        j = 0
+        for i in range(n_charged):
+            s = charged[i]
+            e = energy[s] - 1
+            if e > 0:
+                energy[s] = e
+                charged[j] = s
+                j += 1
+            else:
+                energy[s] = 0
+                is_charged[s] = False
+        n_charged = j
+        for i in range(n_inc):
+            s = inc_list[i]
+            energy[s] += incoming[s]
+            incoming[s] = 0
+            inc_flag[s] = False
+            if not is_charged[s]:
+                is_charged[s] = True
+                charged[n_charged] = s
+                n_charged += 1
+        n_inc = 0
+        # 2. gather
+        n_acts = 0
+        slot = t % n_slots
+        for i in range(n_pend[slot]):
+            s = pend_list[slot, i]
+            pend_flag[slot, s] = False
+            acts[n_acts] = s
+            n_acts += 1
+        n_pend[slot] = 0
+        if t % delta_in == 0 and t // delta_in < n_points:
+            k = t // delta_in
+            l0 = input_lines[k, 0]
+            l1 = input_lines[k, 1]
+            l2 = input_lines[k, 2]
+            for e in range(n_enz):
+                ln = enz_line[e]
+                if ln == l0 or ln == l1 or ln == l2:
+                    acts[n_acts] = enz_site[e]
+                    n_acts += 1
+        for i in range(n_charged):
+            s = charged[i]
+            if energy[s] >= thresholds[kind[s] - 1]:
+                acts[n_acts] = s
+                n_acts += 1
+        # 3. process
+        fired = False
+        for i in range(n_acts):
+            s = acts[i]
+            if t <= refractory_until[s]:
+                continue
+            refractory_until[s] = t + refractory_site
+            energy[s] = 0
+            k = kind[s]
+            if ro[s]:
+                fired = True
+            r = s // g
+            c = s - r * g
+            sl = (t + delays[k - 1]) % n_slots
+            up = ((r - 1) % g) * g + c
+            dn = ((r + 1) % g) * g + c
+            if kind[up] == k and not pend_flag[sl, up]:
+                pend_flag[sl, up] = True
+                pend_list[sl, n_pend[sl]] = up
+                n_pend[sl] += 1
+            if kind[dn] == k and not pend_flag[sl, dn]:
+                pend_flag[sl, dn] = True
+                pend_list[sl, n_pend[sl]] = dn
+                n_pend[sl] += 1
+            en = energies[k - 1]
+            cl = (c - 1) % g
+            ru = (r - 1) % g
+            for q in range(4):
+                if q == 0:
+                    linked = map_h[r, c]
+                    nb = r * g + (c + 1) % g
+                elif q == 1:
+                    linked = map_h[r, cl]
+                    nb = r * g + cl
+                elif q == 2:
+                    linked = map_v[r, c]
+                    nb = dn
+                else:
+                    linked = map_v[ru, c]
+                    nb = up
+                if linked:
+                    kk = kind[nb]
+                    if kk != 0 and kk != k:
+                        incoming[nb] += en
+                        if not inc_flag[nb]:
+                            inc_flag[nb] = True
+                            inc_list[n_inc] = nb
+                            n_inc += 1
+        if fired and t - last_fire > refractory_neuron:
+            out[t] = 1
+            last_fire = t
+        # nothing left to happen: stop early
+        if t >= last_input_step and n_charged == 0 and n_inc == 0:
+            quiet = True
+            for q in range(n_slots):
+                if n_pend[q] > 0:
+                    quiet = False
+            if quiet:
+                break
+
+
+@njit(cache=True, nogil=True)
+def simulate_population(ctype, map_h, map_v, readin, readout, which, input_lines, delta_in,
+                        delays, energies, thresholds, refractory_site, refractory_neuron, raster):
+    """Simulate every neuron ``(s, n)`` with ``which[s, n]`` true; overwrite ``raster[s, n]``.
+
+    Genome arrays are (S, M, G, G); ``raster`` is (S, M, T) uint8 with T the window length.
+    Returns the number of neurons simulated.
+    """
+    n_sub, n_neu = which.shape
+    n_steps = raster.shape[2]
+    count = 0
+    for s in range(n_sub):
+        for n in range(n_neu):
+            if which[s, n]:
+                raster[s, n, :] = 0
+                _simulate_one(ctype[s, n], map_h[s, n], map_v[s, n], readin[s, n],
+                              readout[s, n], input_lines, delta_in, n_steps, delays, energies,
+                              thresholds, refractory_site, refractory_neuron, raster[s, n])
+                count += 1
+    return count
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def simulate_population_parallel(ctype, map_h, map_v, readin, readout, which, input_lines,
+                                 delta_in, delays, energies, thresholds, refractory_site,
+                                 refractory_neuron, raster):
+    """As :func:`simulate_population`, with neurons spread over threads (same results)."""
+    n_sub, n_neu = which.shape
+    n_steps = raster.shape[2]
+    total = n_sub * n_neu
+    for i in prange(total):
+        s = i // n_neu
+        n = i - s * n_neu
+        if which[s, n]:
+            raster[s, n, :] = 0
+            _simulate_one(ctype[s, n], map_h[s, n], map_v[s, n], readin[s, n],
+                          readout[s, n], input_lines, delta_in, n_steps, delays, energies,
+                          thresholds, refractory_site, refractory_neuron, raster[s, n])
+    return int(which.sum())

@@ -1,0 +1,297 @@
+"""Two-level evolutionary learning of the ANM system (SPEC §1.4).
+
+The learner has explicit state (:class:`ANMState`) and one method that advances it by a cycle
+(:meth:`ANM.step`). We chose a stateful object holding an explicit, checkpointable state over
+a pure ``ask/tell`` pair: a cycle's evaluation is a handful of cheap calls into the task, and
+keeping the spike cache beside the genomes avoids copying ~60 kB of arrays per cycle. Every bit
+of state lives in :class:`ANMState`; :mod:`anmrehab.anm.checkpoint` writes it out whole.
+
+A **cycle** at the active level does: evaluate, copy the best, mutate.
+
+- *Cytoskeletal cycle*: evaluate every subnet under the current best mask; a strictly better
+  one becomes the elite; copy the elite into every subnet; subnet 0 stays an unmutated copy and
+  copy j mutates class (j + cycle) mod 4, each of its neurons with p = ``p_neuron_mutation``.
+- *Reference cycle*: evaluate every high-level neuron's mask on the elite; a strictly better
+  mask becomes the best; copy it to every high-level neuron and mutate all copies but one.
+
+Levels alternate in blocks of ``params.block`` cycles, cytoskeletal first. The elite is never
+lost, so the best fitness never rises from one cycle to the next.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from anmrehab.anm.cytoskeleton import simulate_population, simulate_population_parallel
+from anmrehab.anm.encoding import Decoder, encode_input
+from anmrehab.anm.genome import Genome, random_genome
+from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_population
+from anmrehab.anm.params import ANMParams
+from anmrehab.anm.task import Task
+from anmrehab.errors import OptionError, ShapeError
+
+__all__ = ["LEVELS", "ANM", "ANMState"]
+
+CYTOSKELETAL = "cytoskeletal"
+REFERENCE = "reference"
+LEVELS = (CYTOSKELETAL, REFERENCE)
+
+
+@dataclass
+class ANMState:
+    """Everything the learner is: genomes, spike cache, masks, elite, cycle count, RNG."""
+
+    genome: Genome  # (S, M, G, G) arrays
+    raster: np.ndarray  # (S, M, T) uint8: the spike cache, one row per neuron
+    elite: Genome  # (M, G, G) arrays
+    elite_raster: np.ndarray  # (M, T)
+    elite_fitness: float
+    masks: np.ndarray  # (H, M) bool: the high-level reference neurons
+    mask: np.ndarray  # (M,) bool: the best mask, the enabled bundles
+    cycle: int  # cycles completed
+    input_lines: np.ndarray  # (N, 3) the encoded input the cache was computed for
+    rng: np.random.Generator
+    history_fitness: list[float] = field(default_factory=list)
+    history_level: list[str] = field(default_factory=list)
+    carry_over: list[tuple[int, float]] = field(default_factory=list)  # (cycle, DTW) per switch
+
+
+def level_of(cycle: int, block: int) -> str:
+    """The level that learns in ``cycle`` (0-based): blocks of ``block``, cytoskeletal first."""
+    return CYTOSKELETAL if (cycle // block) % 2 == 0 else REFERENCE
+
+
+class ANM:
+    """The artificial neuromolecular system learning one task at a time.
+
+    ``rng`` is a :class:`numpy.random.Generator`; pass ``seed`` instead to build
+    ``Generator(PCG64(SeedSequence(seed)))``. Nothing touches NumPy's global RNG.
+    """
+
+    def __init__(self, task: Task, params: ANMParams | None = None, *,
+                 rng: np.random.Generator | None = None, seed: int | None = None,
+                 parallel: bool = False, use_cache: bool = True,
+                 state: ANMState | None = None, transfer: bool = False):
+        self.params = params if params is not None else ANMParams()
+        self.parallel = parallel
+        self.use_cache = use_cache
+        self._sim = simulate_population_parallel if parallel else simulate_population
+        if state is not None:
+            self.state = state
+            self.task = None
+            self.set_task(task, record=transfer)
+            return
+        if rng is None:
+            if seed is None:
+                raise OptionError("ANM needs a numpy Generator (rng=...) or a seed (seed=...)")
+            rng = make_rng(seed)
+        elif not isinstance(rng, np.random.Generator):
+            raise OptionError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+        self._check_task(task)
+        p = self.params
+        m = p.neurons_per_subnet
+        lines = encode_input(task.input_points, task.input_bounds, p.levels)
+        t_steps = p.window(lines.shape[0])
+        genome = random_genome(p, rng)
+        if p.initial_mask == "ones":
+            masks = np.ones((p.n_high_level, m), np.bool_)
+        else:
+            masks = rng.random((p.n_high_level, m)) < 0.5
+        self.state = ANMState(
+            genome=genome,
+            raster=np.zeros((p.n_subnets, m, t_steps), np.uint8),
+            elite=genome[0].copy(),
+            elite_raster=np.zeros((m, t_steps), np.uint8),
+            elite_fitness=math.inf,
+            masks=masks,
+            mask=masks[0].copy(),
+            cycle=0,
+            input_lines=lines,
+            rng=rng,
+        )
+        self.task = task
+        self._decoder = self._make_decoder(task)
+        self._simulate(np.ones((p.n_subnets, m), np.bool_))
+
+    # ------------------------------------------------------------------ task handling
+    def _check_task(self, task: Task) -> None:
+        p = self.params
+        g = int(task.n_groups)
+        if g < 1 or p.neurons_per_subnet % g != 0:
+            raise OptionError(
+                f"task {task.name!r} has {g} output groups, but {p.neurons_per_subnet} neurons "
+                f"per subnet do not split into {g} equal groups; set neurons_per_subnet to a "
+                f"multiple of {g} (e.g. 33 for 3 groups)"
+            )
+        b = np.asarray(task.output_bounds)
+        if b.shape != (g, 2):
+            raise ShapeError(f"task {task.name!r}: output_bounds must be ({g}, 2), got {b.shape}")
+        if int(task.n_out) < 2:
+            raise OptionError(f"task {task.name!r}: n_out must be ≥ 2, got {task.n_out}")
+
+    def _make_decoder(self, task: Task) -> Decoder:
+        return Decoder(self.params, task.sigmoid, np.asarray(task.output_bounds, float),
+                       np.asarray(task.rest, float), int(task.n_out))
+
+    def set_task(self, task: Task, *, record: bool = True) -> float:
+        """Switch to ``task`` (transfer, cross-task, a progressive stage); return carry-over.
+
+        Sets the new target, re-encodes the input (re-simulating every neuron if any input
+        line changed), and re-evaluates the elite on the new task: a stale fitness from the
+        old task would reject every challenger. The cycle counter carries on.
+        """
+        self._check_task(task)
+        st = self.state
+        p = self.params
+        lines = encode_input(task.input_points, task.input_bounds, p.levels)
+        self.task = task
+        self._decoder = self._make_decoder(task)
+        if lines.shape != st.input_lines.shape or not np.array_equal(lines, st.input_lines):
+            st.input_lines = lines
+            t_steps = p.window(lines.shape[0])
+            s, m = st.raster.shape[:2]
+            st.raster = np.zeros((s, m, t_steps), np.uint8)
+            st.elite_raster = np.zeros((m, t_steps), np.uint8)
+            self._simulate(np.ones((s, m), np.bool_))
+            self._simulate_elite()
+        if math.isfinite(st.elite_fitness) or st.cycle > 0:
+            st.elite_fitness = self._fitness(st.elite_raster, st.mask)
+        if record:
+            st.carry_over.append((st.cycle, st.elite_fitness))
+        return st.elite_fitness
+
+    # ------------------------------------------------------------------ simulation
+    def _simulate(self, which: np.ndarray) -> int:
+        st, p = self.state, self.params
+        g = st.genome
+        return self._sim(g.ctype, g.map_h, g.map_v, g.readin, g.readout, which, st.input_lines,
+                         p.delta_in, np.asarray(p.delays, np.int64),
+                         np.asarray(p.energies, np.int64), np.asarray(p.thresholds, np.int64),
+                         p.refractory_site, p.refractory_neuron, st.raster)
+
+    def _simulate_elite(self) -> None:
+        st, p = self.state, self.params
+        e = st.elite
+        raster = st.elite_raster[None]
+        simulate_population(e.ctype[None], e.map_h[None], e.map_v[None], e.readin[None],
+                            e.readout[None], np.ones((1, raster.shape[1]), np.bool_),
+                            st.input_lines, p.delta_in, np.asarray(p.delays, np.int64),
+                            np.asarray(p.energies, np.int64), np.asarray(p.thresholds, np.int64),
+                            p.refractory_site, p.refractory_neuron, raster)
+
+    # ------------------------------------------------------------------ evaluation
+    def sequences(self, raster: np.ndarray, mask: np.ndarray) -> np.ndarray:
+        """Decoded (G, n_out) output sequences of one subnet's raster under ``mask``."""
+        return self._decoder(raster, mask)
+
+    def _fitness(self, raster: np.ndarray, mask: np.ndarray) -> float:
+        return float(self.task.fitness(self._decoder(raster, mask)))
+
+    def best_sequences(self) -> np.ndarray:
+        """The elite's output sequences (e.g. motor angles) under the best mask."""
+        return self.sequences(self.state.elite_raster, self.state.mask)
+
+    def best_output(self) -> np.ndarray:
+        """The elite's learned (n_out, 3) trajectory."""
+        return np.asarray(self.task.output(self.best_sequences()))
+
+    # ------------------------------------------------------------------ one cycle
+    @property
+    def level(self) -> str:
+        """The level the next cycle will run at."""
+        return level_of(self.state.cycle, self.params.block)
+
+    def step(self) -> float:
+        """Run one cycle at the active level; return the best fitness after it."""
+        if self.level == CYTOSKELETAL:
+            self._cytoskeletal_cycle()
+            lvl = CYTOSKELETAL
+        else:
+            self._reference_cycle()
+            lvl = REFERENCE
+        st = self.state
+        st.cycle += 1
+        st.history_fitness.append(st.elite_fitness)
+        st.history_level.append(lvl)
+        return st.elite_fitness
+
+    def _cytoskeletal_cycle(self) -> None:
+        st, p = self.state, self.params
+        n_sub, m = st.raster.shape[:2]
+        # I. evaluate every subnet under the best mask
+        fits = np.array([self._fitness(st.raster[s], st.mask) for s in range(n_sub)])
+        b = int(np.argmin(fits))
+        if fits[b] < st.elite_fitness:  # an equal DTW does not replace the elite
+            st.elite = st.genome[b].copy()
+            st.elite_raster = st.raster[b].copy()
+            st.elite_fitness = float(fits[b])
+        # II. copy the elite (and its spike trains) into every subnet
+        st.genome[:] = st.elite
+        st.raster[:] = st.elite_raster[None]
+        # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4
+        classes = np.array([-1] + [(j + st.cycle) % N_CLASSES for j in range(1, n_sub)],
+                           np.int64)
+        uniforms = st.rng.random((n_sub, m, UNIFORMS_PER_NEURON))
+        touched = np.zeros((n_sub, m), np.bool_)
+        g = st.genome
+        mutate_population(g.ctype, g.map_h, g.map_v, g.readin, g.readout, classes, uniforms,
+                          p.p_neuron_mutation, p.n_lines, touched)
+        if not self.use_cache:  # re-simulate everyone: slower, and the same result
+            touched[:] = True
+        self._simulate(touched)
+
+    def _reference_cycle(self) -> None:
+        st, p = self.state, self.params
+        # I. evaluate each high-level neuron's mask on the elite (its trains are cached)
+        fits = np.array([self._fitness(st.elite_raster, mk) for mk in st.masks])
+        b = int(np.argmin(fits))
+        if fits[b] < st.elite_fitness:
+            st.mask = st.masks[b].copy()
+            st.elite_fitness = float(fits[b])
+        # II + III. copy the best mask to every high-level neuron and mutate all but one
+        mutate_masks(st.masks, st.mask, p.p_mask_flip, st.rng)
+
+    # ------------------------------------------------------------------ many cycles
+    def run(self, n_cycles: int, callback: Callable[[ANM], object] | None = None) -> list[float]:
+        """Run ``n_cycles`` cycles; call ``callback(self)`` after each. Returns the history."""
+        if n_cycles < 0:
+            raise OptionError(f"n_cycles must be ≥ 0, got {n_cycles}")
+        for _ in range(n_cycles):
+            self.step()
+            if callback is not None:
+                callback(self)
+        return list(self.state.history_fitness)
+
+    # ------------------------------------------------------------------ checkpoints
+    def save(self, path) -> None:
+        """Write the whole state to ``path`` atomically (see :mod:`anmrehab.anm.checkpoint`)."""
+        from anmrehab.anm.checkpoint import save_checkpoint
+
+        save_checkpoint(path, self.state, self.params, task_name=getattr(self.task, "name", ""))
+
+    @classmethod
+    def load(cls, path, task: Task, params: ANMParams | None = None, *,
+             transfer: bool = False, **kw) -> ANM:
+        """Start from a checkpoint on ``task``.
+
+        With ``transfer=False`` this resumes an interrupted run (same task). With
+        ``transfer=True`` it is transfer learning: the saved state starts a new task, and the
+        carry-over DTW (the transferred elite on the new task, before any cycle) is recorded.
+        If ``params`` is given it must equal the checkpoint's, or :class:`CheckpointError`
+        says which fields differ.
+        """
+        from anmrehab.anm.checkpoint import load_checkpoint
+
+        state, stored = load_checkpoint(path, params)
+        return cls(task, stored, state=state, transfer=transfer, **kw)
+
+
+def make_rng(seed: int) -> np.random.Generator:
+    """``Generator(PCG64(SeedSequence(seed)))`` for a non-negative integer seed."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise OptionError(f"seed must be a non-negative integer, got {seed!r}")
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(int(seed))))

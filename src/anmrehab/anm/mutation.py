@@ -1,0 +1,157 @@
+"""The four mutation classes of the cytoskeletal level, and mask mutation (SPEC §1.4).
+
+Classes (copy j of the elite mutates class ``(j + cycle) mod 4``):
+
+0. MAP: toggle one edge (horizontal or vertical, equal odds).
+1. Component type: set one site to a different type; a site holding an enzyme is never emptied.
+2. Readin: move one enzyme to another non-empty site without one, or rebind it to another
+   input line (equal odds).
+3. Readout: move one enzyme to another non-empty site without one.
+
+Randomness comes in as pre-drawn uniforms (a fixed number per neuron and cycle), so the kernel
+is deterministic and the generator's consumption does not depend on what was mutated.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["N_CLASSES", "UNIFORMS_PER_NEURON", "mutate_masks", "mutate_population"]
+
+N_CLASSES = 4
+CLASS_NAMES = ("MAP", "component type", "readin enzyme", "readout enzyme")
+UNIFORMS_PER_NEURON = 5  # [decide, a, b, c, spare]
+
+
+@njit(cache=True, nogil=True)
+def _pick(u, n):
+    i = int(u * n)
+    return n - 1 if i >= n else i
+
+
+@njit(cache=True, nogil=True)
+def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_lines):
+    g = ctype.shape[0]
+    ns = g * g
+    if cls == 0:  # MAP: toggle one edge
+        s = _pick(u2, ns)
+        r, c = s // g, s % g
+        if u1 < 0.5:
+            map_h[r, c] = not map_h[r, c]
+        else:
+            map_v[r, c] = not map_v[r, c]
+    elif cls == 1:  # component type: a different type; enzyme sites are never emptied
+        s = _pick(u1, ns)
+        r, c = s // g, s % g
+        cur = ctype[r, c]
+        has_enzyme = readin[r, c] >= 0 or readout[r, c]
+        lo = 1 if has_enzyme else 0
+        n_opt = 3 - lo  # the types in [lo, 3] other than cur
+        k = _pick(u2, n_opt) + lo
+        if k >= cur:
+            k += 1
+        ctype[r, c] = k
+    elif cls == 2:  # readin: move or rebind one enzyme
+        n_enz = 0
+        for s in range(ns):
+            if readin[s // g, s % g] >= 0:
+                n_enz += 1
+        if n_enz == 0:
+            return
+        e = _pick(u1, n_enz)
+        src = -1
+        for s in range(ns):
+            if readin[s // g, s % g] >= 0:
+                if e == 0:
+                    src = s
+                    break
+                e -= 1
+        sr, sc = src // g, src % g
+        if u2 < 0.5:  # move to another non-empty site without a readin enzyme
+            n_c = 0
+            for s in range(ns):
+                if ctype[s // g, s % g] != 0 and readin[s // g, s % g] < 0:
+                    n_c += 1
+            if n_c == 0:
+                return
+            k = _pick(u3, n_c)
+            for s in range(ns):
+                if ctype[s // g, s % g] != 0 and readin[s // g, s % g] < 0:
+                    if k == 0:
+                        readin[s // g, s % g] = readin[sr, sc]
+                        readin[sr, sc] = -1
+                        break
+                    k -= 1
+        elif n_lines > 1:  # rebind to another input line
+            cur = readin[sr, sc]
+            nl = _pick(u3, n_lines - 1)
+            if nl >= cur:
+                nl += 1
+            readin[sr, sc] = nl
+    else:  # readout: move one enzyme
+        n_enz = 0
+        for s in range(ns):
+            if readout[s // g, s % g]:
+                n_enz += 1
+        if n_enz == 0:
+            return
+        e = _pick(u1, n_enz)
+        src = -1
+        for s in range(ns):
+            if readout[s // g, s % g]:
+                if e == 0:
+                    src = s
+                    break
+                e -= 1
+        n_c = 0
+        for s in range(ns):
+            if ctype[s // g, s % g] != 0 and not readout[s // g, s % g]:
+                n_c += 1
+        if n_c == 0:
+            return
+        k = _pick(u2, n_c)
+        for s in range(ns):
+            if ctype[s // g, s % g] != 0 and not readout[s // g, s % g]:
+                if k == 0:
+                    readout[s // g, s % g] = True
+                    readout[src // g, src % g] = False
+                    break
+                k -= 1
+
+
+@njit(cache=True, nogil=True)
+def mutate_population(ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron,
+                      n_lines, touched):
+    """Mutate subnet s in class ``classes[s]`` (−1: leave it alone); mark ``touched``.
+
+    ``uniforms`` is (S, M, UNIFORMS_PER_NEURON); each neuron is mutated with ``p_neuron``.
+    """
+    n_sub, n_neu = touched.shape
+    for s in range(n_sub):
+        cls = classes[s]
+        if cls < 0:
+            continue
+        for n in range(n_neu):
+            u = uniforms[s, n]
+            if u[0] >= p_neuron:
+                continue
+            touched[s, n] = True
+            _mutate_neuron(ctype[s, n], map_h[s, n], map_v[s, n], readin[s, n], readout[s, n],
+                           cls, u[1], u[2], u[3], n_lines)
+
+
+def mutate_masks(masks: np.ndarray, best: np.ndarray, p_flip: float,
+                 rng: np.random.Generator) -> None:
+    """Copy ``best`` into every row of ``masks``; flip bits in rows 1.. (at least one each).
+
+    Row 0 stays an unmutated copy of the best mask, so the best is never lost.
+    """
+    h, m = masks.shape
+    masks[:] = best[None, :]
+    flips = rng.random((h, m)) < p_flip
+    forced = rng.integers(0, m, size=h)
+    for i in range(1, h):
+        if not flips[i].any():
+            flips[i, forced[i]] = True
+        masks[i] ^= flips[i]

@@ -1,0 +1,176 @@
+"""The ANM system's parameters: one frozen dataclass, the single list of defaults.
+
+Each field's metadata says where its value comes from:
+
+- ``paper``: Chen & Cheng, *Actuators* 2024 states it;
+- ``lit``: the authors' earlier ANM papers (Chen & Conrad 1994/1997/2000, and later);
+- ``default``: the paper is silent and this is our choice (listed in ``docs/deviations.md``).
+
+``docs/parameters.md`` is generated from this class (``python scripts/write_parameters_doc.py``),
+and a test keeps the two in step.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from dataclasses import dataclass, field, fields
+
+from anmrehab.errors import OptionError
+
+__all__ = ["ANMParams", "params_markdown"]
+
+
+def _p(default, source: str, doc: str, **kw):
+    return field(default=default, metadata={"source": source, "doc": doc, **kw})
+
+
+@dataclass(frozen=True)
+class ANMParams:
+    """Every constant of the ANM system. Frozen: make a new one with :meth:`replace`."""
+
+    # --- §1.1 structure
+    n_subnets: int = _p(8, "paper", "Comparable subnets: the evolving population.")
+    neurons_per_subnet: int = _p(
+        32, "paper", "Cytoskeletal neurons per subnet (one per bundle); 33 for Toronto (G = 3)."
+    )
+    n_high_level: int = _p(8, "default", "High-level reference neurons (masks over bundles).")
+
+    # --- §1.2 one neuron: the cellular automaton
+    grid: int = _p(8, "lit", "Side of the square, wrap-around grid of one neuron.")
+    p_empty: float = _p(0.1, "default", "Chance a site is empty in a random neuron.")
+    p_map: float = _p(0.2, "default", "Chance each MAP edge is present in a random neuron.")
+    n_readin: int = _p(8, "default", "Readin enzymes per neuron (distinct non-empty sites).")
+    n_readout: int = _p(4, "default", "Readout enzymes per neuron (distinct non-empty sites).")
+    delays: tuple[int, int, int] = _p(
+        (3, 2, 1), "default", "Same-type propagation delay in steps for C1, C2, C3."
+    )
+    energies: tuple[int, int, int] = _p(
+        (3, 2, 1), "default", "Energy passed through a MAP by an activated C1, C2, C3 site."
+    )
+    thresholds: tuple[int, int, int] = _p(
+        (3, 2, 1), "default", "Energy that activates a C1, C2, C3 site."
+    )
+    refractory_site: int = _p(8, "default", "Steps a site ignores activations after one.")
+    refractory_neuron: int = _p(4, "default", "A neuron fires only if more steps than this passed.")
+
+    # --- §1.3 encoding and decoding
+    levels: int = _p(8, "default", "Quantisation levels per input axis (3·levels input lines).")
+    delta_in: int = _p(4, "default", "Steps between presented input points.")
+    tail_steps: int = _p(32, "default", "Steps after the last input point (window = N·Δ_in + tail).")
+    delta_max: int = _p(24, "default", "Inter-spike interval (steps) normalised to t = 1.")
+    output_range: str = _p(
+        "task", "default",
+        "'task': the sigmoid's [t=0, t=1] span is mapped onto the task's bounds; "
+        "'paper': Eq. 1/2 constants as printed.",
+        choices=("task", "paper"),
+    )
+    silent: str = _p(
+        "top", "default",
+        "What a group with < 2 firings outputs: 'top' (the equation at t = 1) or 'rest'.",
+        choices=("top", "rest"),
+    )
+
+    # --- §1.4 evolution
+    p_neuron_mutation: float = _p(
+        0.2, "default", "Chance each neuron of a mutated copy is mutated (in one class)."
+    )
+    p_mask_flip: float = _p(1 / 32, "default", "Chance each mask bit flips (at least one flips).")
+    block: int = _p(16, "default", "Cycles per level before switching (cytoskeletal first).")
+    initial_mask: str = _p(
+        "ones", "default", "Initial high-level masks: 'ones' (all bundles) or 'random'.",
+        choices=("ones", "random"),
+    )
+
+    def __post_init__(self):
+        for f in fields(self):
+            v = getattr(self, f.name)
+            choices = f.metadata.get("choices")
+            if choices is not None and v not in choices:
+                import difflib
+
+                close = difflib.get_close_matches(str(v), choices, n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                raise OptionError(f"ANMParams.{f.name}: {v!r} is not one of {choices}{hint}")
+        ints = ["n_subnets", "neurons_per_subnet", "n_high_level", "grid", "n_readin",
+                "n_readout", "levels", "delta_in", "delta_max", "block"]
+        for name in ints:
+            if int(getattr(self, name)) < 1:
+                raise OptionError(f"ANMParams.{name} must be ≥ 1, got {getattr(self, name)}")
+        if self.n_subnets < 2:
+            raise OptionError("ANMParams.n_subnets must be ≥ 2 (an elite and a challenger)")
+        for name in ("p_empty", "p_map", "p_neuron_mutation", "p_mask_flip"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise OptionError(f"ANMParams.{name} must be in [0, 1], got {v}")
+        if self.p_empty >= 1.0:
+            raise OptionError("ANMParams.p_empty must be < 1: a neuron needs non-empty sites")
+        cells = self.grid * self.grid
+        if self.n_readin > cells or self.n_readout > cells:
+            raise OptionError("ANMParams: more enzymes than grid sites")
+        for name in ("delays", "energies", "thresholds"):
+            v = tuple(int(x) for x in getattr(self, name))
+            if len(v) != 3:
+                raise OptionError(f"ANMParams.{name} needs 3 values (C1, C2, C3), got {v}")
+            object.__setattr__(self, name, v)
+        if max(self.delays) < 1:
+            raise OptionError("ANMParams.delays must be ≥ 1 step")
+
+    # --- derived sizes
+    @property
+    def n_lines(self) -> int:
+        """Input lines: one per (axis, level)."""
+        return 3 * self.levels
+
+    def window(self, n_points: int) -> int:
+        """Steps in one presentation of ``n_points`` input points."""
+        return n_points * self.delta_in + self.tail_steps
+
+    def replace(self, **changes) -> ANMParams:
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v)
+                for f in fields(self)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> ANMParams:
+        names = {f.name for f in fields(cls)}
+        unknown = set(d) - names
+        if unknown:
+            raise OptionError(f"ANMParams: unknown field(s) {sorted(unknown)}")
+        kw = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()}
+        return cls(**kw)
+
+    def digest(self) -> str:
+        """A short, stable hash of the parameters (recorded in checkpoints and results)."""
+        blob = json.dumps(self.to_dict(), sort_keys=True).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]
+
+    def diff(self, other: ANMParams) -> dict:
+        """Fields whose values differ: ``{name: (self_value, other_value)}``."""
+        a, b = self.to_dict(), other.to_dict()
+        return {k: (a[k], b[k]) for k in a if a[k] != b[k]}
+
+
+def params_markdown() -> str:
+    """The Markdown of ``docs/parameters.md``, generated from :class:`ANMParams`."""
+    lines = [
+        "# ANM parameters",
+        "",
+        "Generated from `anmrehab.anm.params.ANMParams` by `python scripts/write_parameters_doc.py`; "
+        "a test keeps this file in step with the code. Source: **paper** = Chen & Cheng 2024 "
+        "states it; **lit** = the authors' earlier ANM papers; **default** = the paper is "
+        "silent and this is our choice (see `docs/deviations.md`).",
+        "",
+        "| parameter | default | source | meaning |",
+        "|---|---|---|---|",
+    ]
+    for f in fields(ANMParams):
+        v = f.default
+        shown = f"{v:.6g}" if isinstance(v, float) else repr(v) if isinstance(v, str) else str(v)
+        lines.append(f"| `{f.name}` | `{shown}` | {f.metadata['source']} | {f.metadata['doc']} |")
+    lines.append("")
+    return "\n".join(lines)
+

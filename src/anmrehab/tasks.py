@@ -109,11 +109,11 @@ class ArmTask:
         self.input = _points(self.input, f"{self.name} input")
         self.target = _points(self.target, f"{self.name} target")
         self.input_points = self.input
-        lo, hi = joints.workspace_bounds()
+        lo, hi = kinematics.workspace_bounds()
         self.input_bounds = np.stack([np.asarray(lo, float), np.asarray(hi, float)])
         self.n_out = self.target.shape[0]
         self.output_bounds = np.ascontiguousarray(np.asarray(joints.MOTOR_RANGES, float))
-        self.rest = np.asarray(joints.MOTOR_REST, float)
+        self.rest = np.asarray(joints.REST_DEG[: joints.N_MOTORS], float)
         self._fk = kinematics.fingertip_motors_nb
         self._buf = np.empty((self.n_out, 3))
 

@@ -27,6 +27,7 @@ hinges would.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +40,7 @@ __all__ = [
     "LINK_RADII",
     "MOTOR_NAMES",
     "MOTOR_RANGES",
+    "MOTOR_REST",
     "N_JOINTS",
     "N_MOTORS",
     "OFFSETS",
@@ -46,6 +48,8 @@ __all__ = [
     "TIP_OFFSET",
     "Joint",
     "joint_index",
+    "joint_table_markdown",
+    "workspace_bounds",
 ]
 
 
@@ -118,6 +122,8 @@ REST_DEG: np.ndarray = _frozen([j.rest for j in JOINTS])
 LIMITS_DEG: np.ndarray = _frozen([(j.lower, j.upper) for j in JOINTS])
 #: (4, 2) working ranges of motors 1-4 [lower, upper], deg.
 MOTOR_RANGES: np.ndarray = _frozen(LIMITS_DEG[:N_MOTORS])
+#: (4,) rest angles of motors 1-4, deg (all 0).
+MOTOR_REST: np.ndarray = _frozen(REST_DEG[:N_MOTORS])
 #: (3,) fingertip (the recorded end-point, SPEC §2) in the frame of the last joint, m.
 TIP_OFFSET: np.ndarray = _frozen([0.0, 0.0, -0.08])
 
@@ -135,6 +141,37 @@ def joint_index(name: str) -> int:
     raise OptionError(f"unknown joint {name!r}{hint} (joints: {', '.join(JOINT_NAMES)})")
 
 
+def workspace_bounds() -> tuple[np.ndarray, np.ndarray]:
+    """The fingertip workspace box ``(lo (3,), hi (3,))``, m, over :data:`MOTOR_RANGES`.
+
+    Joints 5-7 rest. Computed from the kinematics once per process; see
+    :func:`anmrehab.arm.kinematics.workspace_bounds`.
+    """
+    from anmrehab.arm.kinematics import workspace_bounds as compute
+
+    return compute()
+
+
+def joint_table_markdown() -> str:
+    """The joint table as a Markdown table (docs/arm.md holds it; a test keeps them equal)."""
+
+    def vec(v) -> str:
+        return "(" + ", ".join(f"{x:g}" for x in v) + ")"
+
+    rows = [
+        "| # | joint | link | offset in parent (m) | axis | rest (°) | working range (°) "
+        "| positive angle | muscle |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for i, j in enumerate(JOINTS, start=1):
+        rows.append(
+            f"| {i} | {j.name} | {j.link} | {vec(j.offset)} | {vec(j.axis)} | {j.rest:g} "
+            f"| {j.lower:g} to {j.upper:g} | {j.movement} | {j.muscle or '-'} |"
+        )
+    rows.append(f"| tip | fingertip site | fingers | {vec(TIP_OFFSET)} | | | | | |")
+    return "\n".join(rows) + "\n"
+
+
 def _check_table() -> None:
     """Assert the table is self-consistent (run once at import; a bad edit fails loudly)."""
     for j in JOINTS:
@@ -142,7 +179,7 @@ def _check_table() -> None:
             raise AssertionError(f"joint table: axis of {j.name!r} is not a unit vector")
         if not j.lower <= j.rest <= j.upper:
             raise AssertionError(f"joint table: rest of {j.name!r} is outside its limits")
-    for prev, j in zip(JOINTS, JOINTS[1:]):
+    for prev, j in itertools.pairwise(JOINTS):
         if j.link == prev.link and any(j.offset):
             raise AssertionError(
                 f"joint table: {j.name!r} shares link {j.link!r} with {prev.name!r} "

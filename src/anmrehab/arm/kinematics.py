@@ -133,25 +133,39 @@ def _apply_joint(i, angle_rad, v0, v1, v2):
     return OFFSETS[i, 0] + r0, OFFSETS[i, 1] + r1, OFFSETS[i, 2] + r2
 
 
+@njit(cache=True)
+def _fingertip_row(Q_deg, k, out):
+    v0 = TIP_OFFSET[0]
+    v1 = TIP_OFFSET[1]
+    v2 = TIP_OFFSET[2]
+    for i in range(N_JOINTS - 1, -1, -1):
+        v0, v1, v2 = _apply_joint(i, Q_deg[k, i] * DEG, v0, v1, v2)
+    out[k, 0] = v0
+    out[k, 1] = v1
+    out[k, 2] = v2
+
+
+#: Below this many configurations :func:`fingertip_batch` runs serially: starting the thread
+#: team costs more than the work (milliseconds when the cores are busy with other processes).
+PARALLEL_MIN = 65536
+
+
 @njit(cache=True, parallel=True)
 def fingertip_batch(Q_deg):
     """Fingertips (K, 3), m, for K configurations of 7 joint angles (K, 7) in degrees.
 
-    No clipping (see :func:`forward`). Runs in parallel over K.
+    No clipping (see :func:`forward`). Runs in parallel over K when K ≥ :data:`PARALLEL_MIN`.
     """
     if Q_deg.ndim != 2 or Q_deg.shape[1] != N_JOINTS:
         raise ValueError("fingertip_batch: expected a (K, 7) array of joint angles in degrees")
     K = Q_deg.shape[0]
     out = np.empty((K, 3))
-    for k in prange(K):
-        v0 = TIP_OFFSET[0]
-        v1 = TIP_OFFSET[1]
-        v2 = TIP_OFFSET[2]
-        for i in range(N_JOINTS - 1, -1, -1):
-            v0, v1, v2 = _apply_joint(i, Q_deg[k, i] * DEG, v0, v1, v2)
-        out[k, 0] = v0
-        out[k, 1] = v1
-        out[k, 2] = v2
+    if K >= PARALLEL_MIN:
+        for k in prange(K):
+            _fingertip_row(Q_deg, k, out)
+    else:
+        for k in range(K):
+            _fingertip_row(Q_deg, k, out)
     return out
 
 
@@ -188,7 +202,13 @@ def _refresh_stale_kernels() -> bool:
     """Recompile the kernels if their disk cache holds an older joint table; True if it did."""
     if np.array_equal(_baked_table(), _TABLE_VECTOR):
         return False
-    for kernel in (_baked_table, _apply_joint, fingertip_batch, fingertip_motors_nb):
+    for kernel in (
+        _baked_table,
+        _apply_joint,
+        _fingertip_row,
+        fingertip_batch,
+        fingertip_motors_nb,
+    ):
         kernel.recompile()  # flushes the kernel's disk cache, compiles with today's table
     return True
 
@@ -269,8 +289,10 @@ def forward(angles_deg) -> KinematicsResult:
 # --------------------------------------------------------------------------------------------
 # Workspace
 # --------------------------------------------------------------------------------------------
-#: Grid points per motor for the workspace search (then refined by local optimisation).
+#: Grid points per motor for the workspace search, then refined by local optimisation
+#: from the best few nodes of each of the six extremes.
 WORKSPACE_GRID = 25
+WORKSPACE_STARTS = 2
 
 
 @lru_cache(maxsize=1)
@@ -282,21 +304,26 @@ def _workspace_bounds() -> tuple[np.ndarray, np.ndarray]:
     pts = fingertip_batch(motors_to_joints(grid))
     lo, hi = pts.min(axis=0), pts.max(axis=0)
 
-    # The grid can miss an extreme between its nodes: polish each of the 6 from its best node.
-    def tip(m):
-        return fingertip_reference(np.concatenate([m, REST_DEG[N_MOTORS:]]))
+    # The grid misses extremes between its nodes: polish each of the 6 from its best nodes.
+    buf = np.empty((1, 3))
 
+    def tip(m):
+        fingertip_motors_nb(np.ascontiguousarray(m, dtype=np.float64).reshape(N_MOTORS, 1), buf)
+        return buf[0]
+
+    bounds = [tuple(r) for r in MOTOR_RANGES]
     for d in range(3):
-        for sign, best in ((1.0, np.argmin(pts[:, d])), (-1.0, np.argmax(pts[:, d]))):
-            res = minimize(
-                lambda m, d=d, sign=sign: sign * tip(m)[d],
-                grid[best],
-                method="L-BFGS-B",
-                bounds=[tuple(r) for r in MOTOR_RANGES],
-            )
-            value = tip(np.clip(res.x, MOTOR_RANGES[:, 0], MOTOR_RANGES[:, 1]))[d]
-            lo[d] = min(lo[d], value)
-            hi[d] = max(hi[d], value)
+        for sign, target in ((1.0, lo), (-1.0, hi)):
+            for start in np.argpartition(sign * pts[:, d], WORKSPACE_STARTS)[:WORKSPACE_STARTS]:
+                res = minimize(
+                    lambda m, d=d, sign=sign: sign * tip(m)[d],
+                    grid[start],
+                    method="L-BFGS-B",
+                    bounds=bounds,
+                    options={"ftol": 1e-15, "gtol": 1e-12, "maxiter": 1000},
+                )
+                value = tip(np.clip(res.x, MOTOR_RANGES[:, 0], MOTOR_RANGES[:, 1]))[d]
+                target[d] = min(target[d], value) if sign > 0 else max(target[d], value)
     return _readonly(lo), _readonly(hi)
 
 
@@ -304,7 +331,8 @@ def workspace_bounds() -> tuple[np.ndarray, np.ndarray]:
     """The fingertip workspace box ``(lo (3,), hi (3,))``, m, over the motor working ranges.
 
     Joints 5-7 rest. Computed once per process: a 25⁴ grid over :data:`MOTOR_RANGES`, each of
-    the six extremes then polished by bounded local optimisation. The ANM learner normalises
-    Artificial World inputs with it (SPEC §1.3).
+    the six extremes then polished by bounded local optimisation from its 2 best nodes. The
+    box is exact, not padded (its front face, x = 0.729 m, is the shoulder-to-fingertip
+    distance). The ANM learner normalises Artificial World inputs with it (SPEC §1.3).
     """
     return _workspace_bounds()

@@ -27,7 +27,14 @@ import numpy as np
 from anmrehab.arm.joints import JOINTS, LIMITS_DEG, LINK_RADII, N_JOINTS, REST_DEG, TIP_OFFSET
 from anmrehab.errors import OptionError
 
-__all__ = ["FINGERTIP_SITE", "ServoSettings", "build_mjcf", "load_model", "servo_gains"]
+__all__ = [
+    "DEFAULT_SERVO",
+    "FINGERTIP_SITE",
+    "ServoSettings",
+    "build_mjcf",
+    "load_model",
+    "servo_gains",
+]
 
 #: Name of the fingertip site in the model.
 FINGERTIP_SITE = "fingertip"
@@ -56,10 +63,15 @@ class ServoSettings:
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 raise OptionError(f"ServoSettings.{name} must be a number > 0, got {v!r}")
         if self.timestep * 2 * math.pi * self.natural_hz > 0.5:
+            finest = 0.5 / (2 * math.pi * self.natural_hz)
             raise OptionError(
                 f"ServoSettings: timestep {self.timestep} s is too coarse for a "
-                f"{self.natural_hz} Hz servo; use timestep < {0.5 / (2 * math.pi * self.natural_hz):.4g} s"
+                f"{self.natural_hz} Hz servo; use timestep < {finest:.4g} s"
             )
+
+
+#: The default servo settings.
+DEFAULT_SERVO = ServoSettings()
 
 
 def _fmt(values) -> str:
@@ -91,7 +103,8 @@ def _mjcf(settings: ServoSettings, gains: np.ndarray | None) -> str:
         '    <joint type="hinge"/>',
         "  </default>",
         "  <worldbody>",
-        '    <geom name="torso" fromto="-0.08 0 0.02 -0.08 0 -0.45" size="0.09" rgba="0.5 0.5 0.6 0.4"/>',
+        '    <geom name="torso" fromto="-0.08 0 0.02 -0.08 0 -0.45" size="0.09" '
+        'rgba="0.5 0.5 0.6 0.4"/>',
     ]
     indent = "    "
     for g, (link, rows) in enumerate(groups):
@@ -118,7 +131,9 @@ def _mjcf(settings: ServoSettings, gains: np.ndarray | None) -> str:
     if gains is not None:
         lines.append("  <actuator>")
         for j, (kp, kv) in zip(JOINTS, gains):
-            lines.append(f'    <position name="{j.name}" joint="{j.name}" kp="{_fmt(kp)}" kv="{_fmt(kv)}"/>')
+            lines.append(
+                f'    <position name="{j.name}" joint="{j.name}" kp="{_fmt(kp)}" kv="{_fmt(kv)}"/>'
+            )
         lines.append("  </actuator>")
         ctrl = f' ctrl="{_fmt(rest_rad)}"'
     else:
@@ -128,7 +143,7 @@ def _mjcf(settings: ServoSettings, gains: np.ndarray | None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def servo_gains(settings: ServoSettings = ServoSettings()) -> np.ndarray:
+def servo_gains(settings: ServoSettings = DEFAULT_SERVO) -> np.ndarray:
     """(7, 2) position-servo gains ``[kp, kv]`` per joint (N·m/rad, N·m·s/rad).
 
     ``kp = I·ω²`` and ``kv = 2ζ·I·ω``, with ``ω = 2π·natural_hz``, ``ζ = damping_ratio`` and
@@ -157,14 +172,14 @@ def servo_gains(settings: ServoSettings = ServoSettings()) -> np.ndarray:
 
 
 @lru_cache(maxsize=8)
-def build_mjcf(settings: ServoSettings = ServoSettings()) -> str:
+def build_mjcf(settings: ServoSettings = DEFAULT_SERVO) -> str:
     """The MJCF XML document of the arm, built from the joint table and ``settings``."""
     gains = servo_gains(settings)
     assert gains.shape == (N_JOINTS, 2)
     return _mjcf(settings, gains)
 
 
-def load_model(settings: ServoSettings = ServoSettings()):
+def load_model(settings: ServoSettings = DEFAULT_SERVO):
     """A fresh compiled ``mujoco.MjModel`` of the arm (see :func:`build_mjcf`)."""
     import mujoco
 

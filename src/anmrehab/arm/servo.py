@@ -26,10 +26,10 @@ import numpy as np
 
 from anmrehab.arm.joints import N_JOINTS
 from anmrehab.arm.kinematics import KinematicsResult, forward, motors_to_joints
-from anmrehab.arm.mjcf import FINGERTIP_SITE, ServoSettings, load_model
+from anmrehab.arm.mjcf import DEFAULT_SERVO, FINGERTIP_SITE, ServoSettings, load_model
 from anmrehab.errors import OptionError
 
-__all__ = ["ServoResult", "run_servo"]
+__all__ = ["ServoResult", "run_servo", "servo_world_dataset"]
 
 
 @dataclass(frozen=True)
@@ -54,9 +54,7 @@ class ServoResult:
         return Trajectory(self.points, self.dt, name)
 
 
-def run_servo(
-    angles_deg, dt: float = 0.3, settings: ServoSettings = ServoSettings()
-) -> ServoResult:
+def run_servo(angles_deg, dt: float = 0.3, settings: ServoSettings = DEFAULT_SERVO) -> ServoResult:
     """Run the position servos along ``angles_deg`` (N, 4) or (N, 7), degrees, every ``dt`` s.
 
     Angles are clipped to the joint limits first (reported in ``result.commanded``). The arm
@@ -77,8 +75,10 @@ def run_servo(
     data = mujoco.MjData(model)
     site = model.site(FINGERTIP_SITE).id
     q_rad = np.deg2rad(q_cmd)
-    # Feedforward: the position actuator gives kp·(ctrl − q) − kv·q̇, so ctrl = q_ref + lead·q̇_ref.
-    lead = (2 * settings.damping_ratio / (2 * math.pi * settings.natural_hz)) * settings.feedforward
+    # Feedforward: the position actuator gives kp·(ctrl − q) − kv·q̇, so with
+    # ctrl = q_ref + (kv/kp)·q̇_ref it gives kp·(q_ref − q) + kv·(q̇_ref − q̇).
+    kp, kv = -model.actuator_biasprm[:, 1], -model.actuator_biasprm[:, 2]
+    lead = kv / kp if settings.feedforward else np.zeros(model.nu)
     frac = np.arange(substeps) / substeps  # where each physics step starts inside a sample interval
 
     n = q_rad.shape[0]
@@ -98,3 +98,10 @@ def run_servo(
             data.ctrl[:] = ctrl[s]
             mujoco.mj_step(model, data)
     return ServoResult(points, np.rad2deg(measured), cmd, float(dt), settings)
+
+
+def servo_world_dataset(settings: ServoSettings = DEFAULT_SERVO) -> dict[str, ServoResult]:
+    """The 15 Artificial World movements run through servo mode, by name, in order."""
+    from anmrehab.arm.movements import DT, angle_profiles, combination_name, combinations
+
+    return {combination_name(c): run_servo(angle_profiles(c), DT, settings) for c in combinations()}

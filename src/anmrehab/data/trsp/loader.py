@@ -344,9 +344,7 @@ def _scan_numbers(path: Path, ncol: int, what: str) -> np.ndarray:
                 continue
             cells = line.rstrip("\r\n").split(",")
             if len(cells) != ncol:
-                raise DatasetError(
-                    f"{path}, line {lineno}: has {len(cells)} column(s); {what}"
-                )
+                raise DatasetError(f"{path}, line {lineno}: has {len(cells)} column(s); {what}")
             vals = []
             for j, cell in enumerate(cells):
                 try:
@@ -376,8 +374,9 @@ def _read_numbers(path: Path, ncol: int, what: str) -> np.ndarray:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # numpy warns on files with no data rows
-            arr = np.loadtxt(path, delimiter=",", dtype=np.float64, ndmin=2, comments=None,
-                             encoding="utf-8-sig")
+            arr = np.loadtxt(
+                path, delimiter=",", dtype=np.float64, ndmin=2, comments=None, encoding="utf-8-sig"
+            )
     except (ValueError, UnicodeDecodeError):
         arr = None
     if arr is None or arr.shape[1] != ncol or not np.isfinite(arr).all():

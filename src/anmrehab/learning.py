@@ -1,0 +1,239 @@
+"""One learning run written to a folder: the engine behind ``anmrehab learn``.
+
+A run folder holds (every file written atomically):
+
+- ``run.json``: seed, parameters, version, task, inputs, status, wall time and the headline
+  figures (first and final DTW, improvement rate, best-constant DTW, carry-over DTW);
+- ``history.csv``: ``cycle,best_dtw,level``, one row per cycle (cycle 1 is the first);
+- ``learned.csv``: the learned trajectory (``t,x,y,z``); for the arm also ``angles.csv``;
+- ``checkpoint.npz``: the learner's whole state (see :mod:`anmrehab.anm.checkpoint`);
+- ``learning.png``: the learning curve, and the target against the learned trajectory in 3-D.
+
+An interrupt (Ctrl-C) is deferred to the end of the running cycle; the folder is then saved
+as it stands, with ``status: "interrupted"``, and :func:`resume_run` carries on from there with
+a history identical to an uninterrupted run.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import platform
+import signal
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from anmrehab import __version__
+from anmrehab.anm import ANM, ANMParams
+from anmrehab.atomic import atomic_write_json, atomic_write_text
+from anmrehab.data.trajectory import Trajectory, read_csv, write_csv
+from anmrehab.errors import OptionError
+from anmrehab.metrics import improvement_rate
+from anmrehab.tasks import make_task
+
+__all__ = ["RunResult", "default_params", "learn_run", "resume_run"]
+
+RUN_JSON = "run.json"
+CHECKPOINT = "checkpoint.npz"
+
+
+def default_params(kind: str) -> ANMParams:
+    """The paper's configuration for a task kind: 32 neurons (4 groups) for the arm, 33 (3 groups)
+    for Cartesian trajectories (SPEC §1.1)."""
+    return ANMParams(neurons_per_subnet=32 if kind == "arm" else 33)
+
+
+@dataclass
+class RunResult:
+    out: Path
+    status: str  # "done" or "interrupted"
+    cycles: int
+    first_dtw: float
+    final_dtw: float
+    best_constant_dtw: float
+    carry_over_dtw: float | None
+    wall_time_s: float
+
+    @property
+    def improvement_rate(self) -> float:
+        return improvement_rate(self.first_dtw, self.final_dtw)
+
+
+class _DeferredInterrupt:
+    """Turn SIGINT into a flag checked between cycles (main thread only)."""
+
+    def __init__(self):
+        self.hit = False
+        self._old = None
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def _handler(self, signum, frame):
+        if self.hit:  # a second Ctrl-C: stop at once
+            raise KeyboardInterrupt
+        self.hit = True
+
+    def __exit__(self, *exc):
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+        return False
+
+
+def _history_csv(anm: ANM) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["cycle", "best_dtw", "level"])
+    for i, (f, lvl) in enumerate(zip(anm.state.history_fitness, anm.state.history_level)):
+        w.writerow([i + 1, repr(float(f)), lvl])
+    return buf.getvalue()
+
+
+def _write_outputs(out: Path, anm: ANM, meta: dict, *, plot: bool) -> None:
+    task = anm.task
+    learned = anm.best_output()
+    dt = meta.get("target_dt", 0.3)
+    write_csv(Trajectory(learned, dt, "learned"), out / "learned.csv")
+    if meta["task"] == "arm":
+        seqs = anm.best_sequences()
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(["t", "motor1_shrug", "motor2_swing", "motor3_side_lift", "motor4_up_lift"])
+        for k in range(seqs.shape[1]):
+            w.writerow([repr(k * dt)] + [repr(float(v)) for v in seqs[:, k]])
+        atomic_write_text(out / "angles.csv", buf.getvalue())
+    atomic_write_text(out / "history.csv", _history_csv(anm))
+    anm.save(out / CHECKPOINT)
+    atomic_write_json(out / RUN_JSON, meta)
+    if plot and anm.state.history_fitness:
+        from anmrehab.report.plots import plot_learning
+
+        plot_learning(out / "learning.png", anm.state.history_fitness, task.target, learned,
+                      best_constant=meta["best_constant_dtw"], title=meta["title"])
+
+
+def _finite(x):
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+def learn_run(input_path, target_path, *, kind: str, cycles: int, seed: int, out,
+              params: ANMParams | None = None, init=None,
+              progress: Callable[[int, int, float, float], None] | None = None,
+              checkpoint_every: int = 200, plot: bool = True) -> RunResult:
+    """Learn ``target`` from ``input`` for ``cycles`` cycles and write the run folder ``out``.
+
+    With ``init`` (a checkpoint path) the learner starts from that saved state on this task:
+    transfer learning. ``progress(cycle, total, best_dtw, cycles_per_second)`` is called after
+    each cycle.
+    """
+    if cycles < 1:
+        raise OptionError(f"--cycles must be ≥ 1, got {cycles}")
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise OptionError(f"--out {out} exists and is not a folder")
+    if (out / RUN_JSON).exists():
+        raise OptionError(f"{out} already holds a run; use --resume {out} to continue it, "
+                          f"or choose another --out")
+    inp = read_csv(input_path)
+    tgt = read_csv(target_path)
+    task = make_task(kind, inp, tgt, name=Path(target_path).stem)
+    if init is not None:
+        anm = ANM.load(init, task, params, transfer=True)
+    else:
+        anm = ANM(task, params or default_params(kind), seed=seed)
+    carry = anm.state.carry_over[-1][1] if anm.state.carry_over else None
+    meta = {
+        "anmrehab_version": __version__,
+        "status": "running",
+        "task": kind,
+        "title": f"{kind} task: {Path(input_path).name} → {Path(target_path).name}",
+        "input": str(Path(input_path).resolve()),
+        "target": str(Path(target_path).resolve()),
+        "target_dt": tgt.dt,
+        "seed": seed,
+        "init": None if init is None else str(Path(init).resolve()),
+        "cycles": int(cycles),
+        "cycles_done": 0,
+        "start_cycle": int(anm.state.cycle),
+        "params": anm.params.to_dict(),
+        "params_digest": anm.params.digest(),
+        "best_constant_dtw": float(task.best_constant_dtw()),
+        "carry_over_dtw": _finite(carry),
+        "wall_time_s": 0.0,
+        "machine": {"python": platform.python_version(), "platform": platform.platform(),
+                    "processor": platform.machine()},
+    }
+    out.mkdir(parents=True, exist_ok=True)
+    return _drive(anm, out, meta, progress, checkpoint_every, plot)
+
+
+def resume_run(out, *, cycles: int | None = None,
+               progress: Callable[[int, int, float, float], None] | None = None,
+               checkpoint_every: int = 200, plot: bool = True) -> RunResult:
+    """Continue the run in folder ``out`` (interrupted, or done and extended with ``cycles``)."""
+    import json
+
+    out = Path(out)
+    if not (out / RUN_JSON).is_file():
+        raise OptionError(f"--resume {out}: no {RUN_JSON} there; is it a run folder?")
+    try:
+        meta = json.loads((out / RUN_JSON).read_text())
+    except json.JSONDecodeError as exc:
+        raise OptionError(f"{out / RUN_JSON} is not valid JSON ({exc.msg})") from None
+    if cycles is not None:
+        if cycles < meta["cycles_done"]:
+            raise OptionError(f"--cycles {cycles} is fewer than the {meta['cycles_done']} "
+                              "already done")
+        meta["cycles"] = int(cycles)
+    inp = read_csv(meta["input"])
+    tgt = read_csv(meta["target"])
+    task = make_task(meta["task"], inp, tgt, name=Path(meta["target"]).stem, warn=False)
+    params = ANMParams.from_dict(meta["params"])
+    anm = ANM.load(out / CHECKPOINT, task, params)
+    if anm.state.cycle - meta["start_cycle"] != meta["cycles_done"]:
+        meta["cycles_done"] = anm.state.cycle - meta["start_cycle"]
+    return _drive(anm, out, meta, progress, checkpoint_every, plot)
+
+
+def _drive(anm: ANM, out: Path, meta: dict, progress, checkpoint_every: int,
+           plot: bool) -> RunResult:
+    total = meta["cycles"]
+    done = meta["cycles_done"]
+    wall0 = meta["wall_time_s"]
+    t0 = time.perf_counter()
+    status = "done"
+    with _DeferredInterrupt() as intr:
+        while done < total:
+            anm.step()
+            done += 1
+            elapsed = time.perf_counter() - t0
+            if progress is not None:
+                progress(done, total, anm.state.elite_fitness,
+                         (done - meta["cycles_done"]) / max(elapsed, 1e-9))
+            if intr.hit:
+                status = "interrupted"
+                break
+            if checkpoint_every and done % checkpoint_every == 0 and done < total:
+                meta.update(cycles_done=done, wall_time_s=wall0 + elapsed)
+                _write_outputs(out, anm, meta, plot=False)
+    elapsed = time.perf_counter() - t0
+    hist = anm.state.history_fitness
+    first = hist[meta["start_cycle"]] if len(hist) > meta["start_cycle"] else math.nan
+    final = hist[-1] if hist else math.nan
+    meta.update(status=status, cycles_done=done, wall_time_s=wall0 + elapsed,
+                first_dtw=_finite(first), final_dtw=_finite(final))
+    if meta["first_dtw"] and meta["final_dtw"] is not None:
+        meta["improvement_rate"] = improvement_rate(first, final)
+        meta["final_over_best_constant"] = final / meta["best_constant_dtw"] \
+            if meta["best_constant_dtw"] > 0 else None
+    _write_outputs(out, anm, meta, plot=plot)
+    return RunResult(out, status, done, first, final, meta["best_constant_dtw"],
+                     meta["carry_over_dtw"], meta["wall_time_s"])

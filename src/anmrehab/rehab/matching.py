@@ -1,0 +1,260 @@
+"""Patients matched to healthy compensatory movements (paper §4.2.2, Table 20, Fig. 13).
+
+For one movement and arm, the distance between each patient's movement and each healthy
+participant's simulated LnFwr compensation (paper §4.2: "all use the lean-forward (LnFwr)
+compensation action"):
+
+* a patient's movement is the central trajectory of their normal trial(s) for that movement
+  and arm (repeated sessions ``_1``/``_2`` pooled); a healthy participant's is the central
+  trajectory of their ``…_LnFwr_<side>`` trial; both resampled to N = 30;
+* **distance** [default] ``euclidean``: the norm of the difference of the flattened 30 × 3
+  trajectories, in metres (:func:`~anmrehab.rehab.clustering.trajectory_distance`), or
+  ``dtw`` (Eq. 3);
+* a trial that is missing leaves its cells **NaN**, never zero (Table 20 has gaps).
+
+The patients × healthy matrix is a DataFrame. Each patient's nearest healthy participant is
+the column with the smallest distance (NaN cells ignored; a patient with no cells has none).
+
+**Clustering the rows with NaN** [default]: the distance between two patients is the
+Euclidean distance over the healthy participants both have, scaled up by
+sqrt(columns / shared columns) (the "nan-Euclidean" distance, as in scikit-learn's
+``nan_euclidean_distances``). Patients with no value at all are left out of the clustering;
+two patients sharing no column get the largest distance seen. Linkage is average.
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.cluster.hierarchy import linkage
+from scipy.spatial.distance import squareform
+
+from anmrehab.atomic import atomic_write_bytes
+from anmrehab.data.trsp import (
+    N_POINTS,
+    Dataset,
+    central_trajectory,
+    normalise_compensation,
+    normalise_movement,
+    normalise_side,
+)
+from anmrehab.errors import DatasetError
+from anmrehab.rehab.clustering import _check_metric, trajectory_distance
+
+__all__ = ["MatchResult", "match_patients", "nan_euclidean", "plot_heatmap"]
+
+
+def nan_euclidean(M: np.ndarray) -> np.ndarray:
+    """Pairwise row distances of a matrix with NaN: sqrt(p / p_ij · Σ_shared (x_i − x_j)²),
+    p the number of columns, p_ij the columns both rows have; NaN when they share none."""
+    M = np.asarray(M, dtype=np.float64)
+    n, p = M.shape
+    D = np.zeros((n, n))
+    ok = ~np.isnan(M)
+    for i in range(n):
+        for j in range(i + 1, n):
+            both = ok[i] & ok[j]
+            m = both.sum()
+            if m == 0:
+                D[i, j] = D[j, i] = np.nan
+                continue
+            d2 = np.sum((M[i, both] - M[j, both]) ** 2)
+            D[i, j] = D[j, i] = np.sqrt(p / m * d2)
+    return D
+
+
+@dataclass(frozen=True, eq=False)
+class MatchResult:
+    """Patients × healthy distances for one movement and arm, with the nearest matches and
+    the clustering of the rows."""
+
+    movement: str
+    side: str
+    metric: str
+    compensation: str
+    distances: pd.DataFrame  # index: patients, columns: healthy; NaN = missing
+    row_linkage: np.ndarray | None  # over `clustered`, average linkage
+    clustered: tuple[str, ...]  # patients in the clustering (those with any value)
+    synthetic: bool = False
+
+    @property
+    def task(self) -> str:
+        return f"{self.movement}_{self.side}"
+
+    def nearest(self) -> pd.DataFrame:
+        """One row per patient: nearest healthy participant, its distance, and how many
+        healthy participants could be compared (NaN/empty when none)."""
+        rows = []
+        for patient, row in self.distances.iterrows():
+            valid = row.dropna()
+            if valid.empty:
+                rows.append((patient, None, np.nan, 0))
+            else:
+                rows.append((patient, valid.idxmin(), float(valid.min()), int(valid.size)))
+        return pd.DataFrame(rows, columns=["patient", "nearest", "distance", "n_compared"])
+
+    def row_order(self) -> list[str]:
+        """Patients in dendrogram leaf order, then those that could not be clustered."""
+        rest = [p for p in self.distances.index if p not in self.clustered]
+        if self.row_linkage is None:
+            return list(self.clustered) + rest
+        from scipy.cluster.hierarchy import leaves_list
+
+        return [self.clustered[i] for i in leaves_list(self.row_linkage)] + rest
+
+    def long_table(self) -> pd.DataFrame:
+        """Tidy form: movement, side, patient, healthy, distance (NaN kept)."""
+        t = self.distances.stack(future_stack=True).rename("distance").reset_index()
+        t.columns = ["patient", "healthy", "distance"]
+        t.insert(0, "side", self.side)
+        t.insert(0, "movement", self.movement)
+        return t
+
+
+def _central_or_none(trials, *, n, reference, name):
+    if not trials:
+        return None
+    return central_trajectory(trials, n=n, reference=reference, name=name)
+
+
+def match_patients(
+    dataset: Dataset,
+    movement: str,
+    side: str,
+    *,
+    metric: str = "euclidean",
+    compensation: str = "LnFwr",
+    n: int = N_POINTS,
+    reference: str = "spine_base",
+) -> MatchResult:
+    """Distances between every patient's movement and every healthy participant's
+    ``compensation`` movement, for one movement and arm (Table 20)."""
+    movement, side = normalise_movement(movement), normalise_side(side)
+    _check_metric(metric)
+    comp = normalise_compensation(compensation)
+    if comp is None:
+        raise DatasetError("matching compares patients with a compensation; give one (LnFwr)")
+    patients = dataset.subjects("patient")
+    healthy = dataset.subjects("healthy")
+    if not patients or not healthy:
+        raise DatasetError(
+            f"matching needs patients and healthy participants; found {len(patients)} "
+            f"patient(s) and {len(healthy)} healthy in {dataset.root}"
+        )
+    p_traj = {
+        p: _central_or_none(
+            dataset.find(subject=p, movement=movement, side=side, compensation=None),
+            n=n,
+            reference=reference,
+            name=f"{p}_{movement}_{side}_central",
+        )
+        for p in patients
+    }
+    h_traj = {
+        h: _central_or_none(
+            dataset.find(subject=h, movement=movement, side=side, compensation=comp),
+            n=n,
+            reference=reference,
+            name=f"{h}_{movement}_{comp}_{side}_central",
+        )
+        for h in healthy
+    }
+    M = np.full((len(patients), len(healthy)), np.nan)
+    for i, p in enumerate(patients):
+        for j, h in enumerate(healthy):
+            if p_traj[p] is not None and h_traj[h] is not None:
+                M[i, j] = trajectory_distance(p_traj[p], h_traj[h], metric)
+    distances = pd.DataFrame(
+        M, index=pd.Index(patients, name="patient"), columns=pd.Index(healthy, name="healthy")
+    )
+    keep = [i for i in range(len(patients)) if not np.isnan(M[i]).all()]
+    clustered = tuple(patients[i] for i in keep)
+    Z = None
+    if len(keep) >= 2:
+        D = nan_euclidean(M[keep])
+        finite = D[np.isfinite(D)]
+        D[np.isnan(D)] = finite.max() if finite.size else 1.0
+        Z = linkage(squareform(D, checks=False), method="average")
+    return MatchResult(
+        movement=movement,
+        side=side,
+        metric=metric,
+        compensation=comp,
+        distances=distances,
+        row_linkage=Z,
+        clustered=clustered,
+        synthetic=dataset.synthetic,
+    )
+
+
+def plot_heatmap(result: MatchResult, path, *, title: str | None = None) -> Path:
+    """Heat-map of the patients × healthy matrix, rows in dendrogram order with the dendrogram
+    at the left; missing cells grey and marked "–", each patient's nearest cell outlined."""
+    from matplotlib import colormaps
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
+    from scipy.cluster.hierarchy import dendrogram
+
+    order = result.row_order()
+    M = result.distances.loc[order]
+    cols = list(M.columns)
+    fig = Figure(figsize=(1.6 + 0.62 * len(cols), 1.4 + 0.42 * len(order)), dpi=110)
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(1, 3, width_ratios=[1.2, 0.62 * len(cols), 0.25], wspace=0.12)
+    ax_d, ax, ax_c = fig.add_subplot(grid[0]), fig.add_subplot(grid[1]), fig.add_subplot(grid[2])
+    if result.row_linkage is not None:
+        dendrogram(
+            result.row_linkage,
+            orientation="left",
+            ax=ax_d,
+            no_labels=True,
+            color_threshold=0,
+            above_threshold_color="0.4",
+        )
+        ax_d.set_ylim(10 * len(order), 0)  # leaf i sits at 10 i + 5, row i of the map
+    ax_d.axis("off")
+    vals = M.to_numpy(dtype=float)
+    masked = np.ma.masked_invalid(vals)
+    cmap = colormaps["viridis_r"].copy()
+    cmap.set_bad("0.85")
+    im = ax.imshow(masked, cmap=cmap, aspect="auto")
+    ax.set_xticks(range(len(cols)), cols, fontsize=8)
+    ax.set_yticks(range(len(order)), order, fontsize=8)
+    finite = vals[np.isfinite(vals)]
+    mid = float(np.median(finite)) if finite.size else 0.0
+    for i in range(vals.shape[0]):
+        for j in range(vals.shape[1]):
+            v = vals[i, j]
+            txt = "–" if np.isnan(v) else f"{v:.2f}"
+            ax.text(
+                j,
+                i,
+                txt,
+                ha="center",
+                va="center",
+                fontsize=6.5,
+                color="black" if np.isnan(v) or v > mid else "white",
+            )
+    nearest = result.nearest().set_index("patient")
+    for i, p in enumerate(order):
+        h = nearest.loc[p, "nearest"]
+        if h is not None and not (isinstance(h, float) and np.isnan(h)):
+            j = cols.index(h)
+            ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, lw=1.8, ec="red"))
+    fig.colorbar(im, cax=ax_c, label=f"{result.metric} distance")
+    default = (
+        f"{result.task}: patients vs healthy {result.compensation} ({result.metric}); "
+        f"red = nearest, grey = missing"
+    )
+    text = title or default
+    if result.synthetic:
+        text = "SYNTHETIC DATA — " + text
+    fig.suptitle(text, fontsize=9, color="firebrick" if result.synthetic else "black")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight")
+    return atomic_write_bytes(path, buf.getvalue())

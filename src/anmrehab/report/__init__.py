@@ -1,0 +1,2 @@
+"""Rendering: tables and results to Markdown, CSV, PNG and HTML. Knows nothing of how they
+were computed."""

@@ -50,8 +50,16 @@ def kernel_vs_reference(n_ref_neurons: int = 64, repeats: int = 30) -> dict:
     t_steps = p.window(lines.shape[0])
     raster = np.zeros((8, p.neurons_per_subnet, t_steps), np.uint8)
     which = np.ones((8, p.neurons_per_subnet), np.bool_)
-    args = (lines, p.delta_in, np.asarray(p.delays, np.int64), np.asarray(p.energies, np.int64),
-            np.asarray(p.thresholds, np.int64), p.refractory_site, p.refractory_neuron, raster)
+    args = (
+        lines,
+        p.delta_in,
+        np.asarray(p.delays, np.int64),
+        np.asarray(p.energies, np.int64),
+        np.asarray(p.thresholds, np.int64),
+        p.refractory_site,
+        p.refractory_neuron,
+        raster,
+    )
     simulate_population(*genome.arrays(), which, *args)  # compile
     t0 = time.perf_counter()
     for _ in range(repeats):
@@ -61,12 +69,17 @@ def kernel_vs_reference(n_ref_neurons: int = 64, repeats: int = 30) -> dict:
     t0 = time.perf_counter()
     for k in range(n_ref_neurons):
         s, n = divmod(k, p.neurons_per_subnet)
-        simulate_neuron_reference(*(a[s, n] for a in genome.arrays()), lines,
-                                  delta_in=p.delta_in, n_steps=t_steps)
+        simulate_neuron_reference(
+            *(a[s, n] for a in genome.arrays()), lines, delta_in=p.delta_in, n_steps=t_steps
+        )
     ref = time.perf_counter() - t0
     ref_rate = n_ref_neurons * t_steps / ref
-    return {"numba_neuron_steps_per_s": fast_rate, "reference_neuron_steps_per_s": ref_rate,
-            "ratio": fast_rate / ref_rate, "window_steps": t_steps}
+    return {
+        "numba_neuron_steps_per_s": fast_rate,
+        "reference_neuron_steps_per_s": ref_rate,
+        "ratio": fast_rate / ref_rate,
+        "window_steps": t_steps,
+    }
 
 
 def arm_task() -> ArmTask:
@@ -127,10 +140,12 @@ def profile(cycles: int) -> dict:
         "mutation of genomes (numba)": mut.total,
         "mutation of masks": masks.total,
     }
-    shares["everything else (Python: copying, bookkeeping, timers)"] = total - sum(
-        shares.values())
-    return {"profiled_cycles": cycles, "wall_s": total,
-            "shares": {k: v / total for k, v in shares.items()}}
+    shares["everything else (Python: copying, bookkeeping, timers)"] = total - sum(shares.values())
+    return {
+        "profiled_cycles": cycles,
+        "wall_s": total,
+        "shares": {k: v / total for k, v in shares.items()},
+    }
 
 
 def main() -> None:
@@ -139,20 +154,28 @@ def main() -> None:
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     pinned = pin_one_core()
-    res = {"anmrehab": __version__, "python": platform.python_version(),
-           "machine": platform.platform(), "cpu": platform.processor() or platform.machine(),
-           "affinity": pinned}
+    res = {
+        "anmrehab": __version__,
+        "python": platform.python_version(),
+        "machine": platform.platform(),
+        "cpu": platform.processor() or platform.machine(),
+        "affinity": pinned,
+    }
     res["kernel"] = kernel_vs_reference()
     res["cached"] = cycles_per_second(args.cycles, use_cache=True)
     res["uncached"] = cycles_per_second(max(200, args.cycles // 5), use_cache=False)
     res["profile"] = profile(min(args.cycles, 1000))
     k = res["kernel"]
-    print(f"kernel: numba {k['numba_neuron_steps_per_s']:.3g} neuron-steps/s, reference "
-          f"{k['reference_neuron_steps_per_s']:.3g} → {k['ratio']:.0f}× faster")
+    print(
+        f"kernel: numba {k['numba_neuron_steps_per_s']:.3g} neuron-steps/s, reference "
+        f"{k['reference_neuron_steps_per_s']:.3g} → {k['ratio']:.0f}× faster"
+    )
     c, u = res["cached"], res["uncached"]
-    print(f"cycles/s, one core, paper configuration (8 × 32, 8 × 8, 50-point arm task): "
-          f"{c['cycles_per_s']:.0f} with the spike cache, {u['cycles_per_s']:.0f} without "
-          f"({c['cycles_per_s'] / u['cycles_per_s']:.1f}×)")
+    print(
+        f"cycles/s, one core, paper configuration (8 × 32, 8 × 8, 50-point arm task): "
+        f"{c['cycles_per_s']:.0f} with the spike cache, {u['cycles_per_s']:.0f} without "
+        f"({c['cycles_per_s'] / u['cycles_per_s']:.1f}×)"
+    )
     print("where a cycle's time goes:")
     for label, share in res["profile"]["shares"].items():
         print(f"  {share * 100:5.1f} %  {label}")

@@ -41,14 +41,20 @@ def run(setting: dict, seeds: int, cycles: int, movement=("up-lift",)) -> dict:
         walls.append(time.perf_counter() - t0)
         rates.append(improvement_rate(hist[0], hist[-1]))
         ratios.append(hist[-1] / bc)
-    return {"rates": np.array(rates), "ratios": np.array(ratios), "best_constant": bc,
-            "wall": float(np.sum(walls))}
+    return {
+        "rates": np.array(rates),
+        "ratios": np.array(ratios),
+        "best_constant": bc,
+        "wall": float(np.sum(walls)),
+    }
 
 
 def _spread(a: np.ndarray, fmt: str) -> str:
     q1, med, q3 = np.percentile(a, [25, 50, 75])
-    return (f"{fmt.format(med)} (IQR {fmt.format(q1)}–{fmt.format(q3)}, "
-            f"range {fmt.format(a.min())}–{fmt.format(a.max())})")
+    return (
+        f"{fmt.format(med)} (IQR {fmt.format(q1)}–{fmt.format(q3)}, "
+        f"range {fmt.format(a.min())}–{fmt.format(a.max())})"
+    )
 
 
 def main() -> None:
@@ -57,8 +63,7 @@ def main() -> None:
     ap.add_argument("--cycles", type=int, default=600)
     ap.add_argument("--out", type=Path, default=None, help="write a Markdown summary here")
     args = ap.parse_args()
-    settings = {"silent='top' (default)": {"silent": "top"},
-                "silent='rest'": {"silent": "rest"}}
+    settings = {"silent='top' (default)": {"silent": "top"}, "silent='rest'": {"silent": "rest"}}
     lines = [
         f"# Does the ANM learn? up-lift → up-lift, {args.cycles} cycles, seeds 0–{args.seeds - 1}",
         "",
@@ -71,8 +76,10 @@ def main() -> None:
     ]
     for label, setting in settings.items():
         r = run(setting, args.seeds, args.cycles)
-        lines.append(f"| {label} | {_spread(r['rates'], '{:.1f}')} | "
-                     f"{_spread(r['ratios'], '{:.3f}')} | {r['wall']:.1f} s |")
+        lines.append(
+            f"| {label} | {_spread(r['rates'], '{:.1f}')} | "
+            f"{_spread(r['ratios'], '{:.3f}')} | {r['wall']:.1f} s |"
+        )
         print(lines[-1], flush=True)
     lines += ["", f"Best-constant DTW of the up-lift target: {r['best_constant']:.3f}.", ""]
     text = "\n".join(lines)

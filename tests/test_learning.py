@@ -40,8 +40,9 @@ def _history(folder):
 
 
 def test_run_folder_contents(tmp_path, files):
-    res = learn_run(*files, kind="cartesian", cycles=12, seed=3, out=tmp_path / "run",
-                    params=_params())
+    res = learn_run(
+        *files, kind="cartesian", cycles=12, seed=3, out=tmp_path / "run", params=_params()
+    )
     run = tmp_path / "run"
     for name in ("history.csv", "learned.csv", "checkpoint.npz", "run.json", "learning.png"):
         assert (run / name).is_file(), name
@@ -56,16 +57,31 @@ def test_run_folder_contents(tmp_path, files):
 
 
 def test_interrupt_then_resume_equals_uninterrupted(tmp_path, files):
-    straight = learn_run(*files, kind="cartesian", cycles=40, seed=5, out=tmp_path / "a",
-                         params=_params(), plot=False)
+    straight = learn_run(
+        *files,
+        kind="cartesian",
+        cycles=40,
+        seed=5,
+        out=tmp_path / "a",
+        params=_params(),
+        plot=False,
+    )
     assert straight.status == "done"
 
     def ctrl_c_at_17(done, total, best, cps):
         if done == 17:
             os.kill(os.getpid(), signal.SIGINT)  # as a user's Ctrl-C
 
-    res = learn_run(*files, kind="cartesian", cycles=40, seed=5, out=tmp_path / "b",
-                    params=_params(), progress=ctrl_c_at_17, plot=False)
+    res = learn_run(
+        *files,
+        kind="cartesian",
+        cycles=40,
+        seed=5,
+        out=tmp_path / "b",
+        params=_params(),
+        progress=ctrl_c_at_17,
+        plot=False,
+    )
     assert res.status == "interrupted" and res.cycles == 17
     meta = json.loads((tmp_path / "b" / "run.json").read_text())
     assert meta["status"] == "interrupted" and meta["cycles_done"] == 17
@@ -76,11 +92,26 @@ def test_interrupt_then_resume_equals_uninterrupted(tmp_path, files):
 
 
 def test_transfer_with_init_records_carry_over(tmp_path, files):
-    learn_run(*files, kind="cartesian", cycles=10, seed=1, out=tmp_path / "src",
-              params=_params(), plot=False)
-    inp, tgt = files
-    res = learn_run(inp, inp, kind="cartesian", cycles=5, seed=2, out=tmp_path / "tl",
-                    init=tmp_path / "src" / "checkpoint.npz", plot=False)
+    learn_run(
+        *files,
+        kind="cartesian",
+        cycles=10,
+        seed=1,
+        out=tmp_path / "src",
+        params=_params(),
+        plot=False,
+    )
+    inp, _ = files
+    res = learn_run(
+        inp,
+        inp,
+        kind="cartesian",
+        cycles=5,
+        seed=2,
+        out=tmp_path / "tl",
+        init=tmp_path / "src" / "checkpoint.npz",
+        plot=False,
+    )
     meta = json.loads((tmp_path / "tl" / "run.json").read_text())
     assert meta["start_cycle"] == 10 and meta["carry_over_dtw"] == res.carry_over_dtw
     assert res.first_dtw <= res.carry_over_dtw  # the elite is kept
@@ -96,27 +127,55 @@ def _cli(capsys, *args):
 
 def test_cli_learn_prints_best_constant(tmp_path, files, capsys):
     inp, tgt = files
-    main(["learn", "--input", str(inp), "--target", str(tgt), "--task", "cartesian",
-          "--cycles", "5", "--out", str(tmp_path / "r"), "--no-plot",
-          *sum((["--set", f"{k}={v}"] for k, v in PARAMS.items()), [])])
+    main(
+        [
+            "learn",
+            "--input",
+            str(inp),
+            "--target",
+            str(tgt),
+            "--task",
+            "cartesian",
+            "--cycles",
+            "5",
+            "--out",
+            str(tmp_path / "r"),
+            "--no-plot",
+            *[a for k, v in PARAMS.items() for a in ("--set", f"{k}={v}")],
+        ]
+    )
     out = capsys.readouterr().out
     assert "best-constant DTW" in out and "improvement rate" in out
 
 
-@pytest.mark.parametrize("mutate,match", [
-    (lambda d, i, t: ["--input", str(d / "missing.csv")], "no such file"),
-    (lambda d, i, t: ["--input", str(_bad(d))], "not a number"),
-    (lambda d, i, t: ["--cycles", "0"], "--cycles"),
-    (lambda d, i, t: ["--task", "arms"], "--task"),
-    (lambda d, i, t: ["--set", "delta_mx=3"], "did you mean 'delta_max'"),
-    (lambda d, i, t: ["--set", "delta_max=x"], "not a valid int"),
-    (lambda d, i, t: ["--init", str(i)], "truncated or corrupt"),
-    (lambda d, i, t: ["--resume", str(d)], "no run.json"),
-])
+@pytest.mark.parametrize(
+    "mutate,match",
+    [
+        (lambda d, i, t: ["--input", str(d / "missing.csv")], "no such file"),
+        (lambda d, i, t: ["--input", str(_bad(d))], "not a number"),
+        (lambda d, i, t: ["--cycles", "0"], "--cycles"),
+        (lambda d, i, t: ["--task", "arms"], "--task"),
+        (lambda d, i, t: ["--set", "delta_mx=3"], "did you mean 'delta_max'"),
+        (lambda d, i, t: ["--set", "delta_max=x"], "not a valid int"),
+        (lambda d, i, t: ["--init", str(i)], "truncated or corrupt"),
+        (lambda d, i, t: ["--resume", str(d)], "no run.json"),
+    ],
+)
 def test_cli_learn_bad_input_is_one_line_exit_2(tmp_path, files, capsys, mutate, match):
     inp, tgt = files
-    base = ["learn", "--input", str(inp), "--target", str(tgt), "--task", "cartesian",
-            "--cycles", "3", "--out", str(tmp_path / "r")]
+    base = [
+        "learn",
+        "--input",
+        str(inp),
+        "--target",
+        str(tgt),
+        "--task",
+        "cartesian",
+        "--cycles",
+        "3",
+        "--out",
+        str(tmp_path / "r"),
+    ]
     code, _, err = _cli(capsys, *base, *mutate(tmp_path, inp, tgt))
     assert code == 2
     assert err.count("\n") == 1 and err.startswith("anmrehab: error:") and match in err
@@ -135,8 +194,22 @@ def test_cli_learn_warns_when_target_is_out_of_reach(tmp_path, capsys):
     f = _write(tmp_path / "far.csv", pts)
     code = 0
     try:
-        main(["learn", "--input", str(f), "--target", str(f), "--task", "arm", "--cycles", "1",
-              "--out", str(tmp_path / "r"), "--no-plot"])
+        main(
+            [
+                "learn",
+                "--input",
+                str(f),
+                "--target",
+                str(f),
+                "--task",
+                "arm",
+                "--cycles",
+                "1",
+                "--out",
+                str(tmp_path / "r"),
+                "--no-plot",
+            ]
+        )
     except SystemExit as ex:
         code = ex.code
     err = capsys.readouterr().err
@@ -148,7 +221,25 @@ def test_learn_module_runs_as_script(tmp_path, files):
     import subprocess
 
     inp, tgt = files
-    r = subprocess.run([sys.executable, "-m", "anmrehab.cli", "learn", "--input", str(inp),
-                        "--target", str(tgt), "--cycles", "2", "--out", str(tmp_path / "r"),
-                        "--task", "cartesian", "--no-plot"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "anmrehab.cli",
+            "learn",
+            "--input",
+            str(inp),
+            "--target",
+            str(tgt),
+            "--cycles",
+            "2",
+            "--out",
+            str(tmp_path / "r"),
+            "--task",
+            "cartesian",
+            "--no-plot",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr

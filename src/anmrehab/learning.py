@@ -27,8 +27,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from anmrehab import __version__
 from anmrehab.anm import ANM, ANMParams
 from anmrehab.atomic import atomic_write_json, atomic_write_text
@@ -116,18 +114,34 @@ def _write_outputs(out: Path, anm: ANM, meta: dict, *, plot: bool) -> None:
     if plot and anm.state.history_fitness:
         from anmrehab.report.plots import plot_learning
 
-        plot_learning(out / "learning.png", anm.state.history_fitness, task.target, learned,
-                      best_constant=meta["best_constant_dtw"], title=meta["title"])
+        plot_learning(
+            out / "learning.png",
+            anm.state.history_fitness,
+            task.target,
+            learned,
+            best_constant=meta["best_constant_dtw"],
+            title=meta["title"],
+        )
 
 
 def _finite(x):
     return None if x is None or not math.isfinite(x) else float(x)
 
 
-def learn_run(input_path, target_path, *, kind: str, cycles: int, seed: int, out,
-              params: ANMParams | None = None, init=None,
-              progress: Callable[[int, int, float, float], None] | None = None,
-              checkpoint_every: int = 200, plot: bool = True) -> RunResult:
+def learn_run(
+    input_path,
+    target_path,
+    *,
+    kind: str,
+    cycles: int,
+    seed: int,
+    out,
+    params: ANMParams | None = None,
+    init=None,
+    progress: Callable[[int, int, float, float], None] | None = None,
+    checkpoint_every: int = 200,
+    plot: bool = True,
+) -> RunResult:
     """Learn ``target`` from ``input`` for ``cycles`` cycles and write the run folder ``out``.
 
     With ``init`` (a checkpoint path) the learner starts from that saved state on this task:
@@ -140,8 +154,9 @@ def learn_run(input_path, target_path, *, kind: str, cycles: int, seed: int, out
     if out.exists() and not out.is_dir():
         raise OptionError(f"--out {out} exists and is not a folder")
     if (out / RUN_JSON).exists():
-        raise OptionError(f"{out} already holds a run; use --resume {out} to continue it, "
-                          f"or choose another --out")
+        raise OptionError(
+            f"{out} already holds a run; use --resume {out} to continue it, or choose another --out"
+        )
     inp = read_csv(input_path)
     tgt = read_csv(target_path)
     task = make_task(kind, inp, tgt, name=Path(target_path).stem)
@@ -168,16 +183,24 @@ def learn_run(input_path, target_path, *, kind: str, cycles: int, seed: int, out
         "best_constant_dtw": float(task.best_constant_dtw()),
         "carry_over_dtw": _finite(carry),
         "wall_time_s": 0.0,
-        "machine": {"python": platform.python_version(), "platform": platform.platform(),
-                    "processor": platform.machine()},
+        "machine": {
+            "python": platform.python_version(),
+            "platform": platform.platform(),
+            "processor": platform.machine(),
+        },
     }
     out.mkdir(parents=True, exist_ok=True)
     return _drive(anm, out, meta, progress, checkpoint_every, plot)
 
 
-def resume_run(out, *, cycles: int | None = None,
-               progress: Callable[[int, int, float, float], None] | None = None,
-               checkpoint_every: int = 200, plot: bool = True) -> RunResult:
+def resume_run(
+    out,
+    *,
+    cycles: int | None = None,
+    progress: Callable[[int, int, float, float], None] | None = None,
+    checkpoint_every: int = 200,
+    plot: bool = True,
+) -> RunResult:
     """Continue the run in folder ``out`` (interrupted, or done and extended with ``cycles``)."""
     import json
 
@@ -190,8 +213,9 @@ def resume_run(out, *, cycles: int | None = None,
         raise OptionError(f"{out / RUN_JSON} is not valid JSON ({exc.msg})") from None
     if cycles is not None:
         if cycles < meta["cycles_done"]:
-            raise OptionError(f"--cycles {cycles} is fewer than the {meta['cycles_done']} "
-                              "already done")
+            raise OptionError(
+                f"--cycles {cycles} is fewer than the {meta['cycles_done']} already done"
+            )
         meta["cycles"] = int(cycles)
     inp = read_csv(meta["input"])
     tgt = read_csv(meta["target"])
@@ -203,8 +227,9 @@ def resume_run(out, *, cycles: int | None = None,
     return _drive(anm, out, meta, progress, checkpoint_every, plot)
 
 
-def _drive(anm: ANM, out: Path, meta: dict, progress, checkpoint_every: int,
-           plot: bool) -> RunResult:
+def _drive(
+    anm: ANM, out: Path, meta: dict, progress, checkpoint_every: int, plot: bool
+) -> RunResult:
     total = meta["cycles"]
     done = meta["cycles_done"]
     wall0 = meta["wall_time_s"]
@@ -216,8 +241,12 @@ def _drive(anm: ANM, out: Path, meta: dict, progress, checkpoint_every: int,
             done += 1
             elapsed = time.perf_counter() - t0
             if progress is not None:
-                progress(done, total, anm.state.elite_fitness,
-                         (done - meta["cycles_done"]) / max(elapsed, 1e-9))
+                progress(
+                    done,
+                    total,
+                    anm.state.elite_fitness,
+                    (done - meta["cycles_done"]) / max(elapsed, 1e-9),
+                )
             if intr.hit:
                 status = "interrupted"
                 break
@@ -228,12 +257,26 @@ def _drive(anm: ANM, out: Path, meta: dict, progress, checkpoint_every: int,
     hist = anm.state.history_fitness
     first = hist[meta["start_cycle"]] if len(hist) > meta["start_cycle"] else math.nan
     final = hist[-1] if hist else math.nan
-    meta.update(status=status, cycles_done=done, wall_time_s=wall0 + elapsed,
-                first_dtw=_finite(first), final_dtw=_finite(final))
+    meta.update(
+        status=status,
+        cycles_done=done,
+        wall_time_s=wall0 + elapsed,
+        first_dtw=_finite(first),
+        final_dtw=_finite(final),
+    )
     if meta["first_dtw"] and meta["final_dtw"] is not None:
         meta["improvement_rate"] = improvement_rate(first, final)
-        meta["final_over_best_constant"] = final / meta["best_constant_dtw"] \
-            if meta["best_constant_dtw"] > 0 else None
+        meta["final_over_best_constant"] = (
+            final / meta["best_constant_dtw"] if meta["best_constant_dtw"] > 0 else None
+        )
     _write_outputs(out, anm, meta, plot=plot)
-    return RunResult(out, status, done, first, final, meta["best_constant_dtw"],
-                     meta["carry_over_dtw"], meta["wall_time_s"])
+    return RunResult(
+        out,
+        status,
+        done,
+        first,
+        final,
+        meta["best_constant_dtw"],
+        meta["carry_over_dtw"],
+        meta["wall_time_s"],
+    )

@@ -42,8 +42,10 @@ CONNECT_TIMEOUT_S = 5.0
 #: Seconds to wait for a reachable Dask scheduler to have at least one worker.
 WORKER_TIMEOUT_S = 30.0
 
-_ADDRESS = re.compile(r"^(?P<proto>tcp|tls)://(?P<host>\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.\-]+)"
-                      r":(?P<port>\d{1,5})/?$")
+_ADDRESS = re.compile(
+    r"^(?P<proto>tcp|tls)://(?P<host>\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.\-]+)"
+    r":(?P<port>\d{1,5})/?$"
+)
 
 
 def available_cores() -> int:
@@ -148,20 +150,26 @@ class DaskExecutor(Executor):
     be reached, and :class:`MissingExtraError` if ``distributed`` is not installed.
     """
 
-    def __init__(self, address: str, *, connect_timeout: float = CONNECT_TIMEOUT_S,
-                 worker_timeout: float = WORKER_TIMEOUT_S):
+    def __init__(
+        self,
+        address: str,
+        *,
+        connect_timeout: float = CONNECT_TIMEOUT_S,
+        worker_timeout: float = WORKER_TIMEOUT_S,
+    ):
         address = parse_scheduler(address)
         try:
             import distributed
         except ImportError:
             raise MissingExtraError(
-                'the Dask executor (--scheduler) needs dask.distributed; install it with '
+                "the Dask executor (--scheduler) needs dask.distributed; install it with "
                 'pip install "anmrehab[dask]"'
             ) from None
         self._distributed = distributed
         try:
-            self._client = distributed.Client(address, timeout=f"{connect_timeout}s",
-                                              set_as_default=False)
+            self._client = distributed.Client(
+                address, timeout=f"{connect_timeout}s", set_as_default=False
+            )
         except (OSError, TimeoutError) as exc:
             raise OptionError(
                 f"--scheduler {address}: cannot reach a Dask scheduler there within "
@@ -176,8 +184,9 @@ class DaskExecutor(Executor):
                 f"--scheduler {address}: the scheduler has no workers after "
                 f"{worker_timeout:g} s; start some with `dask worker {address}`"
             ) from None
-        self.workers = max(1, sum(w.get("nthreads", 1) for w in
-                                  self._client.scheduler_info()["workers"].values()))
+        self.workers = max(
+            1, sum(w.get("nthreads", 1) for w in self._client.scheduler_info()["workers"].values())
+        )
         self.description = f"dask ({address}, {self.workers} worker threads)"
 
     def map_unordered(self, fn, items):
@@ -196,8 +205,9 @@ class DaskExecutor(Executor):
             client.close()
 
 
-def make_executor(workers: int | None = None, scheduler: str | None = None, *,
-                  preload: tuple[str, ...] = ()) -> Executor:
+def make_executor(
+    workers: int | None = None, scheduler: str | None = None, *, preload: tuple[str, ...] = ()
+) -> Executor:
     """The executor for ``--workers W`` / ``--scheduler ADDRESS``.
 
     ``scheduler`` wins if given (the cluster decides its own worker count, so ``workers`` must
@@ -208,8 +218,9 @@ def make_executor(workers: int | None = None, scheduler: str | None = None, *,
         raise OptionError(f"--workers must be an integer ≥ 1, got {workers!r}")
     if scheduler is not None:
         if workers is not None:
-            raise OptionError("--workers and --scheduler exclude each other: a Dask cluster "
-                              "has its own workers")
+            raise OptionError(
+                "--workers and --scheduler exclude each other: a Dask cluster has its own workers"
+            )
         return DaskExecutor(scheduler)
     n = available_cores() if workers is None else int(workers)
     if n == 1:

@@ -38,8 +38,9 @@ def _points(x, name: str) -> np.ndarray:
 def _bounds(b, name: str) -> np.ndarray:
     arr = np.asarray(b, dtype=np.float64)
     if arr.shape != (2, 3) or not np.all(np.isfinite(arr)) or not np.all(arr[1] > arr[0]):
-        raise ShapeError(f"{name}: bounds must be a (2, 3) array [lo, hi] with hi > lo, "
-                         f"got {arr.tolist()}")
+        raise ShapeError(
+            f"{name}: bounds must be a (2, 3) array [lo, hi] with hi > lo, got {arr.tolist()}"
+        )
     return arr
 
 
@@ -137,8 +138,7 @@ class ArmTask:
         return best_constant_dtw(self.target)
 
 
-def make_task(kind: str, input, target, *, bounds=None, name: str | None = None,
-              warn: bool = True):
+def make_task(kind: str, input, target, *, bounds=None, name: str | None = None, warn: bool = True):
     """Build an ``"arm"`` or ``"cartesian"`` task. Cartesian bounds default to a box around
     the input and target with a 10 % margin (pass the dataset's bounds to keep transfer
     consistent across tasks)."""
@@ -157,6 +157,7 @@ def make_task(kind: str, input, target, *, bounds=None, name: str | None = None,
         warnings.warn(
             f"{task.name}: {oor['points']} target point(s) lie outside what the decoder can "
             f"produce (lo {np.round(oor['lo'], 3).tolist()}, hi {np.round(oor['hi'], 3).tolist()})",
-            OutOfRangeWarning, stacklevel=2,
+            OutOfRangeWarning,
+            stacklevel=2,
         )
     return task

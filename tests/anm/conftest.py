@@ -36,8 +36,9 @@ class ToyTask:
             d[0, 0] = 0.0
             for i in range(1, a.size + 1):
                 for j in range(1, b.size + 1):
-                    d[i, j] = abs(a[i - 1] - b[j - 1]) + min(d[i - 1, j], d[i, j - 1],
-                                                             d[i - 1, j - 1])
+                    d[i, j] = abs(a[i - 1] - b[j - 1]) + min(
+                        d[i - 1, j], d[i, j - 1], d[i - 1, j - 1]
+                    )
             total += d[-1, -1]
         return float(total)
 

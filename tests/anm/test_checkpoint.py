@@ -6,7 +6,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from anmrehab.anm import ANM, ANMParams
+from anmrehab.anm import ANM
 from anmrehab.anm import checkpoint as ck
 from anmrehab.errors import CheckpointError
 
@@ -44,7 +44,7 @@ def test_transfer_starts_from_the_saved_state(tmp_path, small_params):
 
 def test_other_parameters_are_refused(tmp_path, toy_task, small_params):
     ANM(toy_task, small_params, seed=1).save(tmp_path / "c.npz")
-    with pytest.raises(CheckpointError, match="other parameters.*delta_max"):
+    with pytest.raises(CheckpointError, match=r"other parameters.*delta_max"):
         ANM.load(tmp_path / "c.npz", toy_task, small_params.replace(delta_max=8))
 
 
@@ -118,8 +118,18 @@ def test_meta_is_documented_json(tmp_path, toy_task, small_params):
     with zipfile.ZipFile(path) as z:
         assert "meta.npy" in z.namelist()
     meta = ck.read_meta(path)
-    for key in ("format", "format_version", "anmrehab_version", "params", "params_digest",
-                "cycle", "elite_fitness", "history_fitness", "rng", "digest"):
+    for key in (
+        "format",
+        "format_version",
+        "anmrehab_version",
+        "params",
+        "params_digest",
+        "cycle",
+        "elite_fitness",
+        "history_fitness",
+        "rng",
+        "digest",
+    ):
         assert key in meta
     assert meta["cycle"] == 3 and meta["params"] == small_params.to_dict()
     json.dumps(meta)

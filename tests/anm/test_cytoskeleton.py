@@ -14,8 +14,14 @@ from anmrehab.anm.genome import Genome, random_genome
 
 
 def _kernel_args(p):
-    return (p.delta_in, np.asarray(p.delays, np.int64), np.asarray(p.energies, np.int64),
-            np.asarray(p.thresholds, np.int64), p.refractory_site, p.refractory_neuron)
+    return (
+        p.delta_in,
+        np.asarray(p.delays, np.int64),
+        np.asarray(p.energies, np.int64),
+        np.asarray(p.thresholds, np.int64),
+        p.refractory_site,
+        p.refractory_neuron,
+    )
 
 
 def _run_fast(genome, lines, p, parallel=False):
@@ -28,17 +34,36 @@ def _run_fast(genome, lines, p, parallel=False):
 
 def _run_ref(genome, s, n, lines, p):
     return simulate_neuron_reference(
-        *(a[s, n] for a in genome.arrays()), lines, delta_in=p.delta_in,
-        n_steps=p.window(lines.shape[0]), delays=p.delays, energies=p.energies,
-        thresholds=p.thresholds, refractory_site=p.refractory_site,
-        refractory_neuron=p.refractory_neuron)
+        *(a[s, n] for a in genome.arrays()),
+        lines,
+        delta_in=p.delta_in,
+        n_steps=p.window(lines.shape[0]),
+        delays=p.delays,
+        energies=p.energies,
+        thresholds=p.thresholds,
+        refractory_site=p.refractory_site,
+        refractory_neuron=p.refractory_neuron,
+    )
 
 
-@pytest.mark.parametrize("params", [
-    ANMParams(),
-    ANMParams(grid=5, delays=(2, 3, 1), energies=(2, 2, 1), thresholds=(2, 2, 1),
-              refractory_site=3, refractory_neuron=1, delta_in=2, p_map=0.5, tail_steps=8),
-], ids=["defaults", "variant"])
+@pytest.mark.parametrize(
+    "params",
+    [
+        ANMParams(),
+        ANMParams(
+            grid=5,
+            delays=(2, 3, 1),
+            energies=(2, 2, 1),
+            thresholds=(2, 2, 1),
+            refractory_site=3,
+            refractory_neuron=1,
+            delta_in=2,
+            p_map=0.5,
+            tail_steps=8,
+        ),
+    ],
+    ids=["defaults", "variant"],
+)
 def test_kernel_matches_reference_on_random_genomes(params):
     rng = np.random.default_rng(1234)
     n_genomes = 0
@@ -99,9 +124,17 @@ def test_propagation_stops_at_other_type_and_wraps_around():
     assert fire_times(g, one_point()) == [4]
 
 
-@pytest.mark.parametrize("src,dst,fires", [
-    (1, 3, True), (1, 2, True), (2, 3, True), (2, 1, False), (3, 1, False), (3, 2, False),
-])
+@pytest.mark.parametrize(
+    "src,dst,fires",
+    [
+        (1, 3, True),
+        (1, 2, True),
+        (2, 3, True),
+        (2, 1, False),
+        (3, 1, False),
+        (3, 2, False),
+    ],
+)
 def test_map_energy_and_thresholds(src, dst, fires):
     g = blank()
     g.ctype[0, 0, 0, 0] = src

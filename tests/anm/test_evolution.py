@@ -1,5 +1,6 @@
 """Two-level evolution: elitism, schedule, determinism, spike cache, task switching."""
 
+import itertools
 import subprocess
 import sys
 import textwrap
@@ -18,7 +19,7 @@ def test_best_fitness_never_rises(toy_task, small_params):
     anm = ANM(toy_task, small_params, seed=3)
     hist = anm.run(40)
     assert len(hist) == 40
-    assert all(b <= a for a, b in zip(hist, hist[1:]))
+    assert all(b <= a for a, b in itertools.pairwise(hist))
     assert hist[-1] < hist[0]  # and it learns something even at this size
 
 
@@ -64,8 +65,7 @@ def test_same_seed_same_history_in_a_new_process(toy_task, small_params):
         p = ANMParams(n_subnets=4, neurons_per_subnet=6, n_high_level=4, block=4)
         print(json.dumps(ANM(ToyTask(reach()), p, seed=21).run(25)))
     """).format(tests=str(__import__("pathlib").Path(__file__).parents[1]))
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     import json
 
     assert json.loads(out.stdout) == here
@@ -84,10 +84,10 @@ def test_parallel_kernel_changes_nothing(toy_task, small_params):
 
 
 def test_global_rng_untouched(toy_task, small_params):
-    np.random.seed(99)
-    before = np.random.get_state()[1].copy()
+    np.random.seed(99)  # noqa: NPY002 - the legacy global RNG is what must stay untouched
+    before = np.random.get_state()[1].copy()  # noqa: NPY002
     ANM(toy_task, small_params, seed=1).run(10)
-    assert np.array_equal(np.random.get_state()[1], before)
+    assert np.array_equal(np.random.get_state()[1], before)  # noqa: NPY002
 
 
 def test_switching_task_re_evaluates_the_elite(small_params):

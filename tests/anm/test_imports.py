@@ -5,8 +5,16 @@ from pathlib import Path
 
 import anmrehab.anm
 
-FORBIDDEN = ("anmrehab.arm", "anmrehab.data", "anmrehab.rehab", "anmrehab.experiments",
-             "anmrehab.tasks", "anmrehab.metrics", "anmrehab.baselines", "anmrehab.cli")
+FORBIDDEN = (
+    "anmrehab.arm",
+    "anmrehab.data",
+    "anmrehab.rehab",
+    "anmrehab.experiments",
+    "anmrehab.tasks",
+    "anmrehab.metrics",
+    "anmrehab.baselines",
+    "anmrehab.cli",
+)
 
 
 def test_anm_imports_neither_arm_nor_data():

@@ -24,10 +24,17 @@ def test_round_trip_and_digest():
     assert p.diff(ANMParams()) == {"delta_max": (8, 24), "delays": ([1, 2, 3], [3, 2, 1])}
 
 
-@pytest.mark.parametrize("bad", [
-    {"p_map": 1.5}, {"n_subnets": 1}, {"delays": (1, 2)}, {"output_range": "x"},
-    {"grid": 0}, {"n_readin": 100},
-])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        {"p_map": 1.5},
+        {"n_subnets": 1},
+        {"delays": (1, 2)},
+        {"output_range": "x"},
+        {"grid": 0},
+        {"n_readin": 100},
+    ],
+)
 def test_bad_values_are_refused(bad):
     with pytest.raises(OptionError):
         ANMParams(**bad)

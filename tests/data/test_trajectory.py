@@ -59,18 +59,21 @@ def test_resample_keeps_ends_and_duration():
         resample(tr, 1)
 
 
-@pytest.mark.parametrize("text,line,match", [
-    ("", None, "empty"),
-    ("1,2,3\n4,5,6\n", 1, "no valid header.*add a header"),
-    ("a,b,c\n1,2,3\n", 1, "no valid header"),
-    ("x,y,z\n1,2,3\n4,5\n", 3, "2 column"),
-    ("x,y,z\n1,2,3\n4,five,6\n", 3, "not a number: 'five'"),
-    ("x,y,z\n1,2,3\n4,nan,6\n", 3, "NaN and inf"),
-    ("x,y,z\n1,2,3\ninf,5,6\n", 3, "NaN and inf"),
-    ("x,y,z\n1,2,3\n", None, "at least 2"),
-    ("t,x,y,z\n0,1,2,3\n0.5,1,2,3\n0.5,1,2,3\n", 4, "does not increase"),
-    ("t,x,y,z\n0,1,2,3\n-1,1,2,3\n", 3, "does not increase"),
-])
+@pytest.mark.parametrize(
+    "text,line,match",
+    [
+        ("", None, "empty"),
+        ("1,2,3\n4,5,6\n", 1, "no valid header.*add a header"),
+        ("a,b,c\n1,2,3\n", 1, "no valid header"),
+        ("x,y,z\n1,2,3\n4,5\n", 3, "2 column"),
+        ("x,y,z\n1,2,3\n4,five,6\n", 3, "not a number: 'five'"),
+        ("x,y,z\n1,2,3\n4,nan,6\n", 3, "NaN and inf"),
+        ("x,y,z\n1,2,3\ninf,5,6\n", 3, "NaN and inf"),
+        ("x,y,z\n1,2,3\n", None, "at least 2"),
+        ("t,x,y,z\n0,1,2,3\n0.5,1,2,3\n0.5,1,2,3\n", 4, "does not increase"),
+        ("t,x,y,z\n0,1,2,3\n-1,1,2,3\n", 3, "does not increase"),
+    ],
+)
 def test_malformed_csv_names_file_and_line(tmp_path, text, line, match):
     path = tmp_path / "bad.csv"
     path.write_text(text)

@@ -10,6 +10,16 @@ from anmrehab.anm.params import ANMParams
 from anmrehab.anm.task import EQ1, EQ2, Sigmoid, Task
 
 __all__ = [
-    "ANM", "EQ1", "EQ2", "FORMAT_VERSION", "LEVELS", "ANMParams", "ANMState", "Sigmoid", "Task",
-    "load_checkpoint", "make_rng", "save_checkpoint",
+    "ANM",
+    "EQ1",
+    "EQ2",
+    "FORMAT_VERSION",
+    "LEVELS",
+    "ANMParams",
+    "ANMState",
+    "Sigmoid",
+    "Task",
+    "load_checkpoint",
+    "make_rng",
+    "save_checkpoint",
 ]

@@ -106,8 +106,15 @@ def _open(path):
     try:
         with np.load(p, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
-    except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError, zipfile.LargeZipFile,
-            RuntimeError) as exc:
+    except (
+        zipfile.BadZipFile,
+        EOFError,
+        OSError,
+        ValueError,
+        KeyError,
+        zipfile.LargeZipFile,
+        RuntimeError,
+    ) as exc:
         raise CheckpointError(
             f"{path}: truncated or corrupt checkpoint ({type(exc).__name__}: {exc}); "
             "use another checkpoint or start afresh"
@@ -149,8 +156,9 @@ def load_checkpoint(path, params: ANMParams | None = None):
     except Exception as exc:
         raise CheckpointError(f"{path}: checkpoint parameters are unreadable ({exc})") from None
     if params is not None and params != stored:
-        diff = ", ".join(f"{k}: checkpoint {a!r} vs asked {b!r}"
-                         for k, (a, b) in stored.diff(params).items())
+        diff = ", ".join(
+            f"{k}: checkpoint {a!r} vs asked {b!r}" for k, (a, b) in stored.diff(params).items()
+        )
         raise CheckpointError(
             f"{path}: made with other parameters ({diff}); run with the checkpoint's "
             "parameters or start afresh"

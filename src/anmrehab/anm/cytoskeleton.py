@@ -121,8 +121,22 @@ def simulate_neuron_reference(
 
 # ----------------------------------------------------------------------------- numba kernel
 @njit(cache=True, nogil=True)
-def _simulate_one(ctype, map_h, map_v, readin, readout, input_lines, delta_in, n_steps,
-                  delays, energies, thresholds, refractory_site, refractory_neuron, out):
+def _simulate_one(
+    ctype,
+    map_h,
+    map_v,
+    readin,
+    readout,
+    input_lines,
+    delta_in,
+    n_steps,
+    delays,
+    energies,
+    thresholds,
+    refractory_site,
+    refractory_neuron,
+    out,
+):
     """Event-driven simulation of one neuron; writes 1 into ``out[t]`` for each firing."""
     g = ctype.shape[0]
     ns = g * g
@@ -274,8 +288,22 @@ def _simulate_one(ctype, map_h, map_v, readin, readout, input_lines, delta_in, n
 
 
 @njit(cache=True, nogil=True)
-def simulate_population(ctype, map_h, map_v, readin, readout, which, input_lines, delta_in,
-                        delays, energies, thresholds, refractory_site, refractory_neuron, raster):
+def simulate_population(
+    ctype,
+    map_h,
+    map_v,
+    readin,
+    readout,
+    which,
+    input_lines,
+    delta_in,
+    delays,
+    energies,
+    thresholds,
+    refractory_site,
+    refractory_neuron,
+    raster,
+):
     """Simulate every neuron ``(s, n)`` with ``which[s, n]`` true; overwrite ``raster[s, n]``.
 
     Genome arrays are (S, M, G, G); ``raster`` is (S, M, T) uint8 with T the window length.
@@ -288,17 +316,43 @@ def simulate_population(ctype, map_h, map_v, readin, readout, which, input_lines
         for n in range(n_neu):
             if which[s, n]:
                 raster[s, n, :] = 0
-                _simulate_one(ctype[s, n], map_h[s, n], map_v[s, n], readin[s, n],
-                              readout[s, n], input_lines, delta_in, n_steps, delays, energies,
-                              thresholds, refractory_site, refractory_neuron, raster[s, n])
+                _simulate_one(
+                    ctype[s, n],
+                    map_h[s, n],
+                    map_v[s, n],
+                    readin[s, n],
+                    readout[s, n],
+                    input_lines,
+                    delta_in,
+                    n_steps,
+                    delays,
+                    energies,
+                    thresholds,
+                    refractory_site,
+                    refractory_neuron,
+                    raster[s, n],
+                )
                 count += 1
     return count
 
 
 @njit(cache=True, nogil=True, parallel=True)
-def simulate_population_parallel(ctype, map_h, map_v, readin, readout, which, input_lines,
-                                 delta_in, delays, energies, thresholds, refractory_site,
-                                 refractory_neuron, raster):
+def simulate_population_parallel(
+    ctype,
+    map_h,
+    map_v,
+    readin,
+    readout,
+    which,
+    input_lines,
+    delta_in,
+    delays,
+    energies,
+    thresholds,
+    refractory_site,
+    refractory_neuron,
+    raster,
+):
     """As :func:`simulate_population`, with neurons spread over threads (same results)."""
     n_sub, n_neu = which.shape
     n_steps = raster.shape[2]
@@ -308,7 +362,20 @@ def simulate_population_parallel(ctype, map_h, map_v, readin, readout, which, in
         n = i - s * n_neu
         if which[s, n]:
             raster[s, n, :] = 0
-            _simulate_one(ctype[s, n], map_h[s, n], map_v[s, n], readin[s, n],
-                          readout[s, n], input_lines, delta_in, n_steps, delays, energies,
-                          thresholds, refractory_site, refractory_neuron, raster[s, n])
+            _simulate_one(
+                ctype[s, n],
+                map_h[s, n],
+                map_v[s, n],
+                readin[s, n],
+                readout[s, n],
+                input_lines,
+                delta_in,
+                n_steps,
+                delays,
+                energies,
+                thresholds,
+                refractory_site,
+                refractory_neuron,
+                raster[s, n],
+            )
     return int(which.sum())

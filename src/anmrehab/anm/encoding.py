@@ -54,8 +54,15 @@ def _affine(sig, params: ANMParams, lo: float, hi: float):
     return a, lo - a * s0
 
 
-def decode_reference(raster: np.ndarray, mask: np.ndarray, n_out: int, params: ANMParams,
-                     sigmoid, bounds: np.ndarray, rest: np.ndarray) -> np.ndarray:
+def decode_reference(
+    raster: np.ndarray,
+    mask: np.ndarray,
+    n_out: int,
+    params: ANMParams,
+    sigmoid,
+    bounds: np.ndarray,
+    rest: np.ndarray,
+) -> np.ndarray:
     """Readable decoding of one subnet: raster (M, T), mask (M,) → (G, n_out) sequences."""
     n_neurons = raster.shape[0]
     n_groups = bounds.shape[0]
@@ -81,8 +88,9 @@ def decode_reference(raster: np.ndarray, mask: np.ndarray, n_out: int, params: A
 
 
 @njit(cache=True, nogil=True)
-def _decode_kernel(raster, mask, n_groups, delta_max, scale, gain, offset, coef_a, coef_b,
-                   silent_rest, rest, out):
+def _decode_kernel(
+    raster, mask, n_groups, delta_max, scale, gain, offset, coef_a, coef_b, silent_rest, rest, out
+):
     n_neurons, n_steps = raster.shape
     per = n_neurons // n_groups
     n_out = out.shape[1]
@@ -131,8 +139,9 @@ def _decode_kernel(raster, mask, n_groups, delta_max, scale, gain, offset, coef_
 class Decoder:
     """Numba decoding bound to one task's equation and bounds (built once per task)."""
 
-    def __init__(self, params: ANMParams, sigmoid, bounds: np.ndarray, rest: np.ndarray,
-                 n_out: int):
+    def __init__(
+        self, params: ANMParams, sigmoid, bounds: np.ndarray, rest: np.ndarray, n_out: int
+    ):
         bounds = np.asarray(bounds, dtype=np.float64)
         self.n_groups = bounds.shape[0]
         self.n_out = int(n_out)
@@ -147,9 +156,20 @@ class Decoder:
     def __call__(self, raster: np.ndarray, mask: np.ndarray, out: np.ndarray | None = None):
         if out is None:
             out = np.empty((self.n_groups, self.n_out))
-        _decode_kernel(raster, mask, self.n_groups, self.delta_max, self.sigmoid.scale,
-                       self.sigmoid.gain, self.sigmoid.offset, self.coef_a, self.coef_b,
-                       self.silent_rest, self.rest, out)
+        _decode_kernel(
+            raster,
+            mask,
+            self.n_groups,
+            self.delta_max,
+            self.sigmoid.scale,
+            self.sigmoid.gain,
+            self.sigmoid.offset,
+            self.coef_a,
+            self.coef_b,
+            self.silent_rest,
+            self.rest,
+            out,
+        )
         return out
 
 

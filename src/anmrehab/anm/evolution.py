@@ -34,7 +34,7 @@ from anmrehab.anm.params import ANMParams
 from anmrehab.anm.task import Task
 from anmrehab.errors import OptionError, ShapeError
 
-__all__ = ["LEVELS", "ANM", "ANMState"]
+__all__ = ["ANM", "LEVELS", "ANMState"]
 
 CYTOSKELETAL = "cytoskeletal"
 REFERENCE = "reference"
@@ -72,10 +72,18 @@ class ANM:
     ``Generator(PCG64(SeedSequence(seed)))``. Nothing touches NumPy's global RNG.
     """
 
-    def __init__(self, task: Task, params: ANMParams | None = None, *,
-                 rng: np.random.Generator | None = None, seed: int | None = None,
-                 parallel: bool = False, use_cache: bool = True,
-                 state: ANMState | None = None, transfer: bool = False):
+    def __init__(
+        self,
+        task: Task,
+        params: ANMParams | None = None,
+        *,
+        rng: np.random.Generator | None = None,
+        seed: int | None = None,
+        parallel: bool = False,
+        use_cache: bool = True,
+        state: ANMState | None = None,
+        transfer: bool = False,
+    ):
         self.params = params if params is not None else ANMParams()
         self.parallel = parallel
         self.use_cache = use_cache
@@ -134,8 +142,13 @@ class ANM:
             raise OptionError(f"task {task.name!r}: n_out must be ≥ 2, got {task.n_out}")
 
     def _make_decoder(self, task: Task) -> Decoder:
-        return Decoder(self.params, task.sigmoid, np.asarray(task.output_bounds, float),
-                       np.asarray(task.rest, float), int(task.n_out))
+        return Decoder(
+            self.params,
+            task.sigmoid,
+            np.asarray(task.output_bounds, float),
+            np.asarray(task.rest, float),
+            int(task.n_out),
+        )
 
     def set_task(self, task: Task, *, record: bool = True) -> float:
         """Switch to ``task`` (transfer, cross-task, a progressive stage); return carry-over.
@@ -168,20 +181,43 @@ class ANM:
     def _simulate(self, which: np.ndarray) -> int:
         st, p = self.state, self.params
         g = st.genome
-        return self._sim(g.ctype, g.map_h, g.map_v, g.readin, g.readout, which, st.input_lines,
-                         p.delta_in, np.asarray(p.delays, np.int64),
-                         np.asarray(p.energies, np.int64), np.asarray(p.thresholds, np.int64),
-                         p.refractory_site, p.refractory_neuron, st.raster)
+        return self._sim(
+            g.ctype,
+            g.map_h,
+            g.map_v,
+            g.readin,
+            g.readout,
+            which,
+            st.input_lines,
+            p.delta_in,
+            np.asarray(p.delays, np.int64),
+            np.asarray(p.energies, np.int64),
+            np.asarray(p.thresholds, np.int64),
+            p.refractory_site,
+            p.refractory_neuron,
+            st.raster,
+        )
 
     def _simulate_elite(self) -> None:
         st, p = self.state, self.params
         e = st.elite
         raster = st.elite_raster[None]
-        simulate_population(e.ctype[None], e.map_h[None], e.map_v[None], e.readin[None],
-                            e.readout[None], np.ones((1, raster.shape[1]), np.bool_),
-                            st.input_lines, p.delta_in, np.asarray(p.delays, np.int64),
-                            np.asarray(p.energies, np.int64), np.asarray(p.thresholds, np.int64),
-                            p.refractory_site, p.refractory_neuron, raster)
+        simulate_population(
+            e.ctype[None],
+            e.map_h[None],
+            e.map_v[None],
+            e.readin[None],
+            e.readout[None],
+            np.ones((1, raster.shape[1]), np.bool_),
+            st.input_lines,
+            p.delta_in,
+            np.asarray(p.delays, np.int64),
+            np.asarray(p.energies, np.int64),
+            np.asarray(p.thresholds, np.int64),
+            p.refractory_site,
+            p.refractory_neuron,
+            raster,
+        )
 
     # ------------------------------------------------------------------ evaluation
     def sequences(self, raster: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -233,13 +269,22 @@ class ANM:
         st.genome[:] = st.elite
         st.raster[:] = st.elite_raster[None]
         # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4
-        classes = np.array([-1] + [(j + st.cycle) % N_CLASSES for j in range(1, n_sub)],
-                           np.int64)
+        classes = np.array([-1] + [(j + st.cycle) % N_CLASSES for j in range(1, n_sub)], np.int64)
         uniforms = st.rng.random((n_sub, m, UNIFORMS_PER_NEURON))
         touched = np.zeros((n_sub, m), np.bool_)
         g = st.genome
-        mutate_population(g.ctype, g.map_h, g.map_v, g.readin, g.readout, classes, uniforms,
-                          p.p_neuron_mutation, p.n_lines, touched)
+        mutate_population(
+            g.ctype,
+            g.map_h,
+            g.map_v,
+            g.readin,
+            g.readout,
+            classes,
+            uniforms,
+            p.p_neuron_mutation,
+            p.n_lines,
+            touched,
+        )
         if not self.use_cache:  # re-simulate everyone: slower, and the same result
             touched[:] = True
         self._simulate(touched)
@@ -274,8 +319,9 @@ class ANM:
         save_checkpoint(path, self.state, self.params, task_name=getattr(self.task, "name", ""))
 
     @classmethod
-    def load(cls, path, task: Task, params: ANMParams | None = None, *,
-             transfer: bool = False, **kw) -> ANM:
+    def load(
+        cls, path, task: Task, params: ANMParams | None = None, *, transfer: bool = False, **kw
+    ) -> ANM:
         """Start from a checkpoint on ``task``.
 
         With ``transfer=False`` this resumes an interrupted run (same task). With

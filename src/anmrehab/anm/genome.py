@@ -80,8 +80,11 @@ def random_neuron(params: ANMParams, rng: np.random.Generator) -> tuple[np.ndarr
     return ctype, map_h, map_v, readin.reshape(g, g), readout.reshape(g, g)
 
 
-def random_genome(params: ANMParams, rng: np.random.Generator, n_subnets: int | None = None,
-                  ) -> Genome:
+def random_genome(
+    params: ANMParams,
+    rng: np.random.Generator,
+    n_subnets: int | None = None,
+) -> Genome:
     """A random population: ``n_subnets`` (default ``params.n_subnets``) × neurons per subnet."""
     s = params.n_subnets if n_subnets is None else n_subnets
     m = params.neurons_per_subnet

@@ -121,8 +121,9 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
 
 
 @njit(cache=True, nogil=True)
-def mutate_population(ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron,
-                      n_lines, touched):
+def mutate_population(
+    ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched
+):
     """Mutate subnet s in class ``classes[s]`` (−1: leave it alone); mark ``touched``.
 
     ``uniforms`` is (S, M, UNIFORMS_PER_NEURON); each neuron is mutated with ``p_neuron``.
@@ -137,12 +138,23 @@ def mutate_population(ctype, map_h, map_v, readin, readout, classes, uniforms, p
             if u[0] >= p_neuron:
                 continue
             touched[s, n] = True
-            _mutate_neuron(ctype[s, n], map_h[s, n], map_v[s, n], readin[s, n], readout[s, n],
-                           cls, u[1], u[2], u[3], n_lines)
+            _mutate_neuron(
+                ctype[s, n],
+                map_h[s, n],
+                map_v[s, n],
+                readin[s, n],
+                readout[s, n],
+                cls,
+                u[1],
+                u[2],
+                u[3],
+                n_lines,
+            )
 
 
-def mutate_masks(masks: np.ndarray, best: np.ndarray, p_flip: float,
-                 rng: np.random.Generator) -> None:
+def mutate_masks(
+    masks: np.ndarray, best: np.ndarray, p_flip: float, rng: np.random.Generator
+) -> None:
     """Copy ``best`` into every row of ``masks``; flip bits in rows 1.. (at least one each).
 
     Row 0 stays an unmutated copy of the best mask, so the best is never lost.

@@ -58,16 +58,20 @@ class ANMParams:
     # --- §1.3 encoding and decoding
     levels: int = _p(8, "default", "Quantisation levels per input axis (3·levels input lines).")
     delta_in: int = _p(4, "default", "Steps between presented input points.")
-    tail_steps: int = _p(32, "default", "Steps after the last input point (window = N·Δ_in + tail).")
+    tail_steps: int = _p(
+        32, "default", "Steps after the last input point (window = N·Δ_in + tail)."
+    )
     delta_max: int = _p(24, "default", "Inter-spike interval (steps) normalised to t = 1.")
     output_range: str = _p(
-        "task", "default",
+        "task",
+        "default",
         "'task': the sigmoid's [t=0, t=1] span is mapped onto the task's bounds; "
         "'paper': Eq. 1/2 constants as printed.",
         choices=("task", "paper"),
     )
     silent: str = _p(
-        "top", "default",
+        "top",
+        "default",
         "What a group with < 2 firings outputs: 'top' (the equation at t = 1) or 'rest'.",
         choices=("top", "rest"),
     )
@@ -79,7 +83,9 @@ class ANMParams:
     p_mask_flip: float = _p(1 / 32, "default", "Chance each mask bit flips (at least one flips).")
     block: int = _p(16, "default", "Cycles per level before switching (cytoskeletal first).")
     initial_mask: str = _p(
-        "ones", "default", "Initial high-level masks: 'ones' (all bundles) or 'random'.",
+        "ones",
+        "default",
+        "Initial high-level masks: 'ones' (all bundles) or 'random'.",
         choices=("ones", "random"),
     )
 
@@ -93,8 +99,18 @@ class ANMParams:
                 close = difflib.get_close_matches(str(v), choices, n=1)
                 hint = f"; did you mean {close[0]!r}?" if close else ""
                 raise OptionError(f"ANMParams.{f.name}: {v!r} is not one of {choices}{hint}")
-        ints = ["n_subnets", "neurons_per_subnet", "n_high_level", "grid", "n_readin",
-                "n_readout", "levels", "delta_in", "delta_max", "block"]
+        ints = [
+            "n_subnets",
+            "neurons_per_subnet",
+            "n_high_level",
+            "grid",
+            "n_readin",
+            "n_readout",
+            "levels",
+            "delta_in",
+            "delta_max",
+            "block",
+        ]
         for name in ints:
             if int(getattr(self, name)) < 1:
                 raise OptionError(f"ANMParams.{name} must be ≥ 1, got {getattr(self, name)}")
@@ -131,8 +147,10 @@ class ANMParams:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
-        return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v)
-                for f in fields(self)}
+        return {
+            f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v)
+            for f in fields(self)
+        }
 
     @classmethod
     def from_dict(cls, d: dict) -> ANMParams:
@@ -159,7 +177,8 @@ def params_markdown() -> str:
     lines = [
         "# ANM parameters",
         "",
-        "Generated from `anmrehab.anm.params.ANMParams` by `python scripts/write_parameters_doc.py`; "
+        "Generated from `anmrehab.anm.params.ANMParams` by "
+        "`python scripts/write_parameters_doc.py`; "
         "a test keeps this file in step with the code. Source: **paper** = Chen & Cheng 2024 "
         "states it; **lit** = the authors' earlier ANM papers; **default** = the paper is "
         "silent and this is our choice (see `docs/deviations.md`).",
@@ -173,4 +192,3 @@ def params_markdown() -> str:
         lines.append(f"| `{f.name}` | `{shown}` | {f.metadata['source']} | {f.metadata['doc']} |")
     lines.append("")
     return "\n".join(lines)
-

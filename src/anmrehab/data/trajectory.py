@@ -145,18 +145,23 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
     # (line number, cells) for non-blank lines; csv.reader gives one row per physical line here.
     numbered = [(i + 1, r) for i, r in enumerate(rows) if any(c.strip() for c in r)]
     if not numbered:
-        raise TrajectoryError("is empty; expected a header 'x,y,z' and at least 2 points",
-                              path=label)
+        raise TrajectoryError(
+            "is empty; expected a header 'x,y,z' and at least 2 points", path=label
+        )
     header_line, header = numbered[0]
     cols = [c.strip().lower() for c in header]
-    if not set(cols) >= {"x", "y", "z"} or len(set(cols)) != len(cols) \
-            or not set(cols) <= {"t", "x", "y", "z"}:
+    if (
+        not set(cols) >= {"x", "y", "z"}
+        or len(set(cols)) != len(cols)
+        or not set(cols) <= {"t", "x", "y", "z"}
+    ):
         looks_numeric = all(_is_number(c) for c in header)
         hint = " (the first line holds numbers: add a header line)" if looks_numeric else ""
         raise TrajectoryError(
             f"no valid header: expected columns x,y,z with an optional t, got "
             f"{','.join(header)!r}{hint}",
-            path=label, line=header_line,
+            path=label,
+            line=header_line,
         )
     idx = {c: cols.index(c) for c in cols}
     ncol = len(cols)
@@ -165,7 +170,8 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
         if len(cells) != ncol:
             raise TrajectoryError(
                 f"has {len(cells)} column(s), the header has {ncol} ({','.join(cols)})",
-                path=label, line=lineno,
+                path=label,
+                line=lineno,
             )
         for j, cell in enumerate(cells):
             try:
@@ -173,18 +179,18 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
             except ValueError:
                 raise TrajectoryError(
                     f"column {cols[j]!r} is not a number: {cell.strip()!r}",
-                    path=label, line=lineno,
+                    path=label,
+                    line=lineno,
                 ) from None
             if not math.isfinite(v):
                 raise TrajectoryError(
                     f"column {cols[j]!r} is {cell.strip()} (NaN and inf are not allowed)",
-                    path=label, line=lineno,
+                    path=label,
+                    line=lineno,
                 )
             values[k, j] = v
     if values.shape[0] < 2:
-        raise TrajectoryError(
-            f"has {values.shape[0]} point(s); at least 2 are needed", path=label
-        )
+        raise TrajectoryError(f"has {values.shape[0]} point(s); at least 2 are needed", path=label)
     pts = values[:, [idx["x"], idx["y"], idx["z"]]]
     traj_name = name if name is not None else p.stem
     if "t" not in idx:
@@ -196,7 +202,8 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
         raise TrajectoryError(
             f"time {t[k + 1]!r} does not increase (previous {t[k]!r}); times must increase "
             f"strictly",
-            path=label, line=numbered[k + 2][0],
+            path=label,
+            line=numbered[k + 2][0],
         )
     step = (t[-1] - t[0]) / (len(t) - 1)
     if np.max(np.abs(steps - step)) > UNIFORM_TOLERANCE * max(step, 1e-12) + 1e-12:

@@ -28,8 +28,9 @@ def save_figure(fig, path, dpi: int = 110) -> Path:
     return atomic_write_bytes(path, buf.getvalue())
 
 
-def plot_learning(path, history, target, learned, *, best_constant: float | None = None,
-                  title: str = "") -> Path:
+def plot_learning(
+    path, history, target, learned, *, best_constant: float | None = None, title: str = ""
+) -> Path:
     """Learning curve (best DTW per cycle) beside the target and learned paths in 3-D."""
     plt = _plt()
     fig = plt.figure(figsize=(11, 4.4))
@@ -37,8 +38,9 @@ def plot_learning(path, history, target, learned, *, best_constant: float | None
     cycles = np.arange(1, len(history) + 1)
     ax.plot(cycles, history, color="C0", lw=1.6, label="best DTW (ANM)")
     if best_constant is not None:
-        ax.axhline(best_constant, color="0.4", ls="--", lw=1,
-                   label=f"best constant ({best_constant:.3g})")
+        ax.axhline(
+            best_constant, color="0.4", ls="--", lw=1, label=f"best constant ({best_constant:.3g})"
+        )
     ax.set_xlabel("cycle")
     ax.set_ylabel("DTW (sum over x, y, z)")
     ax.set_ylim(bottom=0)

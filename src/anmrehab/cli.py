@@ -551,6 +551,36 @@ def trsp_synth_command(out: str, seed: int, profile: str, force: bool) -> None:
 _TRSP_METRIC = click.Choice(["euclidean", "dtw"])
 
 
+def _trsp_normalised(normalise):
+    """A click callback applying ``normalise`` (to each value of a multiple option); its
+    OptionError becomes a one-line usage error. (Choice would print its choices on several
+    lines when a required option is missing.)"""
+
+    def callback(ctx, param, value):
+        from anmrehab.errors import OptionError
+
+        try:
+            if isinstance(value, tuple):
+                return tuple(normalise(v) for v in value)
+            return None if value is None else normalise(value)
+        except OptionError as exc:
+            raise click.BadParameter(str(exc), ctx=ctx, param=param) from None
+
+    return callback
+
+
+def _trsp_movement(ctx, param, value):
+    from anmrehab.data.trsp import normalise_movement
+
+    return _trsp_normalised(normalise_movement)(ctx, param, value)
+
+
+def _trsp_side(ctx, param, value):
+    from anmrehab.data.trsp import normalise_side
+
+    return _trsp_normalised(normalise_side)(ctx, param, value)
+
+
 @trsp_group.command("cluster")
 @click.argument("path", metavar="PATH")
 @click.option("--out", "out", required=True, metavar="DIR", help="Folder for CSV, PNG, Markdown.")
@@ -580,14 +610,16 @@ _TRSP_METRIC = click.Choice(["euclidean", "dtw"])
     "--movement",
     "movements",
     multiple=True,
-    type=click.Choice(["Fwr_Bck", "Sd2Sd_Bck"], case_sensitive=False),
+    metavar="Fwr_Bck|Sd2Sd_Bck",
+    callback=_trsp_movement,
     help="Only this movement (repeatable; default both).",
 )
 @click.option(
     "--side",
     "sides",
     multiple=True,
-    type=click.Choice(["L", "R"], case_sensitive=False),
+    metavar="L|R",
+    callback=_trsp_side,
     help="Only this arm (repeatable; default both).",
 )
 @click.option("--no-plot", is_flag=True, help="Skip the dendrogram PNGs.")
@@ -674,10 +706,8 @@ def trsp_cluster_command(path, out, metric, method, k, movements, sides, no_plot
 
 @trsp_group.command("match")
 @click.argument("path", metavar="PATH")
-@click.option(
-    "--movement", required=True, type=click.Choice(["Fwr_Bck", "Sd2Sd_Bck"], case_sensitive=False)
-)
-@click.option("--side", required=True, type=click.Choice(["L", "R"], case_sensitive=False))
+@click.option("--movement", required=True, metavar="Fwr_Bck|Sd2Sd_Bck", callback=_trsp_movement)
+@click.option("--side", required=True, metavar="L|R", callback=_trsp_side)
 @click.option(
     "--metric",
     type=_TRSP_METRIC,

@@ -121,7 +121,9 @@ def test_non_number_names_file_and_line(tmp_path):
     lines = ["0.1,0.2,0.3\n"] * 25
     lines[3] = "0.1,abc,0.3\n"
     _write_trial(folder, frames=1, text="".join(lines))
-    with pytest.raises(DatasetError, match=r"Joint_Positions.csv, line 4: column 2 is not a number"):
+    with pytest.raises(
+        DatasetError, match=r"Joint_Positions.csv, line 4: column 2 is not a number"
+    ):
         load_dataset(tmp_path)
 
 

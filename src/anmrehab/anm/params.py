@@ -78,7 +78,10 @@ class ANMParams:
 
     # --- §1.4 evolution
     p_neuron_mutation: float = _p(
-        0.2, "default", "Chance each neuron of a mutated copy is mutated (in one class)."
+        0.4,
+        "default",
+        "Chance each neuron of a mutated copy is mutated (in one class). SPEC's 0.2 measured "
+        "worse over 200 paired runs (docs/deviations.md).",
     )
     p_mask_flip: float = _p(1 / 32, "default", "Chance each mask bit flips (at least one flips).")
     block: int = _p(16, "default", "Cycles per level before switching (cytoskeletal first).")

@@ -13,6 +13,7 @@ naming the file and the line.
 from __future__ import annotations
 
 import json
+import os
 import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -299,7 +300,7 @@ def locate(path) -> tuple[Path, Path]:
     ``subjects_folder`` holds the subject folders; ``container`` is where ``SYNTHETIC.json``
     and ``demographics.csv`` live (the folder holding ``data_new``).
     """
-    p = Path(path)
+    p = Path(os.path.abspath(path))  # normalise "." and ".." so that the parent is right
     expected = (
         f"expected the folder that holds {DATA_FOLDER}/, the {DATA_FOLDER} folder itself, "
         f"or a folder of subject folders named {SUBJECT_GRAMMAR}"

@@ -15,8 +15,9 @@
    of the excursion above the rest level on that side (the median of the frames in the lowest
    quarter of the excursion between this peak and the neighbouring one). On minimum-jerk
    reaches this trims the slow first and last ~15 % of each phase's duration.
-   With more peaks than repetitions the most prominent are kept; with fewer, the trial is
-   split into equal parts. Both cases warn (:class:`TRSPWarning`).
+   With more peaks than repetitions the most prominent are kept; with fewer, or when the hand
+   moves less than 3 cm, the trial is split into equal parts. Both cases warn
+   (:class:`TRSPWarning`).
 3. **Central trajectory** (paper §4.2.1): each repetition is resampled linearly to N = 30
    points (SPEC §4 Toronto) and the central trajectory is their point-wise mean. A patient's
    repeated sessions (``_1``, ``_2``) are pooled. Its ``dt`` is the mean repetition duration
@@ -68,6 +69,7 @@ _PROMINENCE = 0.3  # of the 2–98 % range of the projected signal
 _MIN_PEAK_GAP = 0.4  # s between two peaks
 _EDGE = 0.05  # onset/offset: this share of the rise/fall from the neighbouring valley
 _REST_BAND = 0.25  # frames this low (share of the excursion) count as rest for its level
+_MIN_EXCURSION = 0.03  # m: a hand moving less than this (2–98 % range) is not reaching
 _END_FRAMES = 10  # frames at each end of a trial taken as rest, to orient the signal
 
 
@@ -102,8 +104,9 @@ class Segmentation:
     n_found: int
 
 
-def _reach_signal(points: np.ndarray) -> np.ndarray:
-    """The smoothed hand path on its first principal axis, rest low, scaled to ~[0, 1]."""
+def _reach_signal(points: np.ndarray) -> tuple[np.ndarray, float]:
+    """The smoothed hand path on its first principal axis, rest low, scaled to ~[0, 1];
+    and the 2–98 % range in metres it was scaled by."""
     x = median_filter(points, size=(min(_SMOOTH_MEDIAN, points.shape[0]), 1), mode="nearest")
     x = gaussian_filter1d(x, _SMOOTH_SIGMA, axis=0, mode="nearest")
     c = x - x.mean(axis=0)
@@ -115,7 +118,7 @@ def _reach_signal(points: np.ndarray) -> np.ndarray:
     if np.mean(ends) > 0.5 * (lo + hi):  # the trial starts and ends at rest: rest is low
         s, lo, hi = -s, -hi, -lo
     span = hi - lo
-    return (s - lo) / span if span > 0 else np.zeros_like(s)
+    return ((s - lo) / span if span > 0 else np.zeros_like(s)), float(span)
 
 
 def _threshold(side: np.ndarray, peak: float) -> float:
@@ -136,16 +139,21 @@ def segment_repetitions(
     n = pts.shape[0]
     if n < 2 * n_reps:
         raise DatasetError(f"{name}: {n} frames are too few for {n_reps} repetitions")
-    s = _reach_signal(pts)
+    s, span = _reach_signal(pts)
     peaks, props = find_peaks(s, prominence=_PROMINENCE, distance=max(1, round(_MIN_PEAK_GAP / dt)))
     n_found = len(peaks)
-    if n_found < n_reps:
+    if span < _MIN_EXCURSION or n_found < n_reps:
+        why = (
+            f"the hand moves only {100 * span:.1f} cm"
+            if span < _MIN_EXCURSION
+            else f"found {n_found} of {n_reps} repetitions"
+        )
         warnings.warn(
-            f"{name}: found {n_found} of {n_reps} repetitions; split the trial into {n_reps} "
-            f"equal parts instead",
+            f"{name}: {why}; split the trial into {n_reps} equal parts instead",
             TRSPWarning,
             stacklevel=2,
         )
+        n_found = n_found if span >= _MIN_EXCURSION else 0
         edges = np.linspace(0, n, n_reps + 1).round().astype(int)
         return Segmentation(tuple(zip(edges[:-1].tolist(), edges[1:].tolist())), "equal", n_found)
     if n_found > n_reps:

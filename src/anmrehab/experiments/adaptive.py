@@ -1,0 +1,290 @@
+"""Adaptive learning, Tables 4–7 (§4.1.2): from higher- to lower-DOF movements, 4 → 3 → 2 → 1.
+
+A stage's input is the higher-DOF movement and its target a lower-DOF one; each stage starts
+from the state the previous stage reached (SPEC §4), learning ``scale.adaptive_cycles`` cycles.
+One run per (triple T, seed) holds the tree of stages below T:
+
+- ``4>T``: from scratch, input the 4-DOF movement, target T (Table 4; Table 5's triples);
+- ``T>Y``: from the end of ``4>T``, input T, target Y, for every pair and single Y (Table 6;
+  the paper's grid has every cell, so Y need not be a subset of T);
+- ``T>P>S``: from the end of ``T>P`` for each pair P ⊂ T, input P, target every single S
+  (Table 7).
+
+Table 5 ("from four to three, then to two, and finally to one") follows the SPEC's chains of
+subsets: a pair's value is the stage ``T>P`` over the two triples T ⊃ P, a single's the stage
+``T>P>S`` over the six chains S ⊂ P ⊂ T. Table 7's row P is ``T>P>S`` over both T ⊃ P. Where
+a cell pools several chains, each seed contributes the mean over its chains.
+
+Every cell shows the carry-over DTW (the inherited elite on the new task, before any cycle),
+the first-cycle DTW, the DTW after the stage and the target's best-constant DTW.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from anmrehab.experiments import world
+from anmrehab.experiments.common import (
+    ExperimentResult,
+    band,
+    history,
+    paper_frame,
+    rate,
+    record_of,
+    summarise,
+)
+from anmrehab.experiments.runs import RunSpec, Stage
+from anmrehab.experiments.scales import Scale
+from anmrehab.report.figures import CurveFigure, Panel
+from anmrehab.report.tables import Column, Table
+
+__all__ = ["EXPERIMENT", "specs", "tables"]
+
+EXPERIMENT = "adaptive"
+MEASURES = ["carry_over", "first", "after", "rate", "after_over_constant"]
+
+
+def _sets(scale: Scale):
+    allowed = scale.allowed()
+    return (world.by_dof(3, allowed), world.by_dof(2, allowed), world.by_dof(1, allowed))
+
+
+def stages_for(triple: str, scale: Scale) -> tuple[Stage, ...]:
+    """The tree of stages below ``triple`` (see the module docstring)."""
+    _, pairs, singles = _sets(scale)
+    c = scale.adaptive_cycles
+    stages = [Stage(world.ALL4, triple, c, label=f"{world.ALL4}>{triple}")]
+    index = {}
+    for y in pairs + singles:
+        index[y] = len(stages)
+        stages.append(Stage(triple, y, c, after=0, label=f"{triple}>{y}"))
+    for p in pairs:
+        if world.is_subset(p, triple):
+            for s in singles:
+                stages.append(Stage(p, s, c, after=index[p], label=f"{triple}>{p}>{s}"))
+    return tuple(stages)
+
+
+def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+    triples, _, _ = _sets(scale)
+    params = scale.params()
+    return [RunSpec(EXPERIMENT, t, s, stages_for(t, scale), params) for t in triples
+            for s in seeds]
+
+
+def _stage_rows(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+    """Every stage of every run, one row each: triple, path, from, to, seed and measures."""
+    triples, _, _ = _sets(scale)
+    rows = []
+    for t in triples:
+        for s in seeds:
+            rec = record_of(records, EXPERIMENT, t, s)
+            if rec is None:
+                continue
+            for st in rec["stages"]:
+                path = st["label"].split(">")
+                carry = st["carry_over"]
+                rows.append({
+                    "triple": t, "path": st["label"], "depth": len(path) - 1, "from": st["input"],
+                    "to": st["target"], "seed": s,
+                    "carry_over": np.nan if carry is None else carry, "first": st["first"],
+                    "after": st["final"], "rate": rate(st["first"], st["final"]),
+                    "best_constant": st["best_constant"],
+                    "after_over_constant": st["final"] / st["best_constant"]})
+    return pd.DataFrame(rows)
+
+
+def _pool(rows: pd.DataFrame, frm: str, mask: pd.Series) -> pd.DataFrame:
+    """Per seed, the mean over the chains selected by ``mask``, labelled ``from = frm``."""
+    sel = rows[mask]
+    if sel.empty:
+        return sel
+    agg = sel.groupby(["to", "seed"], sort=False).agg(
+        {**{m: "mean" for m in MEASURES}, "best_constant": "first", "path": "count"})
+    agg = agg.rename(columns={"path": "chains"}).reset_index()
+    agg.insert(0, "from", frm)
+    return agg
+
+
+def _finish(ps: pd.DataFrame, paper_no: str, order_to: list[str], order_from: list[str],
+            subset_cells: bool) -> pd.DataFrame:
+    if ps.empty:
+        return pd.DataFrame(columns=["from", "to", *MEASURES])
+    ps = ps.copy()
+    ps["_f"] = ps["from"].map({v: i for i, v in enumerate(order_from)})
+    ps["_t"] = ps["to"].map({v: i for i, v in enumerate(order_to)})
+    ps = ps.sort_values(["_f", "_t", "seed"]).drop(columns=["_f", "_t"])
+    summ = summarise(ps, ["from", "to"], MEASURES)
+    const = ps.groupby("to", sort=False)["best_constant"].first()
+    summ["best_constant"] = [const[t] for t in summ["to"]]
+    if "chains" in ps:
+        summ["chains_per_seed"] = ps.groupby(["from", "to"], sort=False)["chains"].max().values
+    if subset_cells:
+        summ["subset"] = [world.is_subset(t, f) for f, t in zip(summ["from"], summ["to"],
+                                                                  strict=True)]
+    summ = summ.merge(paper_frame(paper_no), on=["from", "to"], how="left")
+    summ.insert(0, "from_label", [world.label(f) for f in summ["from"]])
+    summ.insert(1, "to_label", [world.label(t) for t in summ["to"]])
+    return summ.reset_index(drop=True)
+
+
+def _cols(with_first_paper: bool = False) -> list[Column]:
+    cols = [
+        Column("carry-over DTW", "carry_over"),
+        Column("DTW at cycle 1", "first", "paper_first" if with_first_paper else None),
+        Column("DTW after the stage", "after", "paper_after"),
+    ]
+    if with_first_paper:
+        cols.append(Column("improvement rate, %", "rate", "paper_improvement_rate_pct",
+                           fmt=".1f"))
+    cols += [Column("best-constant DTW", "best_constant", spread=False),
+             Column("after / best constant", "after_over_constant", fmt=".3f")]
+    return cols
+
+
+COMMON_NOTES = [
+    "Ours: median [q25–q75] across seeds; the paper: its single run. DTW units differ (ours: "
+    "metres); compare rates and ratios to the best constant.",
+    "Carry-over DTW: the inherited elite on the new task before any cycle (the input changes "
+    "at every stage, so the spike trains are recomputed).",
+]
+
+
+def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+    triples, pairs, singles = _sets(scale)
+    rows = _stage_rows(records, scale, seeds)
+    c = scale.adaptive_cycles
+    lower = triples + pairs + singles
+    if rows.empty:
+        rows = pd.DataFrame(columns=["triple", "path", "depth", "from", "to", "seed",
+                                     *MEASURES, "best_constant"])
+    d1 = rows[rows["depth"] == 1].drop(columns=["triple", "path", "depth"])
+    t4 = _finish(d1, "4", lower, [world.ALL4], False)
+    # Table 5: chains of subsets from the 4-DOF movement
+    t5_parts = [d1.assign(chains=1)]
+    d2 = rows[rows["depth"] == 2]
+    d3 = rows[rows["depth"] == 3]
+    sub2 = d2[[world.is_subset(t, f) for f, t in zip(d2["from"], d2["to"], strict=True)]]
+    t5_parts.append(_pool(sub2, world.ALL4, pd.Series(True, index=sub2.index)))
+    sub3 = d3[[world.is_subset(t, f) for f, t in zip(d3["from"], d3["to"], strict=True)]]
+    t5_parts.append(_pool(sub3, world.ALL4, pd.Series(True, index=sub3.index)))
+    t5 = _finish(pd.concat([p for p in t5_parts if not p.empty] or [d1]), "5", lower,
+                 [world.ALL4], False)
+    t6 = _finish(d2.drop(columns=["triple", "path", "depth"]), "6", pairs + singles, triples,
+                 True)
+    t7_parts = [_pool(d3, p, d3["from"] == p) for p in pairs]
+    t7_parts = [p for p in t7_parts if not p.empty]
+    t7 = _finish(pd.concat(t7_parts) if t7_parts else d3, "7", singles, pairs, True)
+
+    keys, heads = ["from_label", "to_label"], ["from", "to"]
+    out = [
+        Table("table4", f"Table 4: adaptive learning from four to three DOF ({c} cycles per "
+              "stage, from scratch)", keys, heads, t4, d1, _cols(True), ("4",),
+              notes=COMMON_NOTES[:1]
+              + ["The first stage starts from scratch, so there is no carry-over."]),
+        Table("table5", "Table 5: from four to three DOF, then to two, finally to one (chains "
+              "of subsets)", keys, heads, t5, pd.concat(t5_parts) if t5_parts else d1,
+              _cols(), ("5",),
+              notes=COMMON_NOTES + [
+                  "Triples: the first stage; pairs: the second stage over the two triples "
+                  "that contain the pair; singles: the third stage over the six chains "
+                  "S ⊂ P ⊂ T. Each seed contributes the mean over its chains."]),
+        Table("table6", "Table 6: from three DOF to two and to one (each cell one stage from "
+              "the triple's state)", keys, heads, t6, d2, _cols() + [
+                  Column("subset of the source", "subset", spread=False, fmt="")], ("6",),
+              notes=COMMON_NOTES + [
+                  "The paper fills every cell, so targets that are not subsets of the source "
+                  "are learned too (column 'subset')."]),
+        Table("table7", "Table 7: from two DOF to one (the third stage of the chains "
+              "4 → T → P → S)", keys, heads, t7, d3, _cols() + [
+                  Column("subset of the source", "subset", spread=False, fmt="")], ("7",),
+              notes=COMMON_NOTES + [
+                  "Row P pools the chains through the two triples that contain P (mean per "
+                  "seed)."]),
+    ]
+    for t in out:
+        t.findings = _findings(t)
+    figures = [_first_stage_curves(records, seeds, triples, c), _chain_curves(
+        records, seeds, triples, pairs, singles, c)]
+    return ExperimentResult(
+        name=EXPERIMENT, title="Adaptive learning (Tables 4–7)",
+        description=(
+            f"Chains 4 → 3 → 2 → 1 DOF: each stage's input is the higher-DOF movement, its "
+            f"target a lower-DOF one, and it starts from the state the previous stage reached; "
+            f"{c} cycles per stage, {len(seeds)} seeds."),
+        tables=out, figures=figures,
+    )
+
+
+def _findings(t: Table) -> list[str]:
+    s = t.summary
+    if s.empty or s["paper_after"].isna().all():
+        return []
+    ok = s.dropna(subset=["after", "paper_after"])
+    out = [f"{t.id}: median DTW after the stage, ours {ok['after'].median():.2f} m against the "
+           f"paper's {ok['paper_after'].median():.2f}; ours / best constant median "
+           f"{ok['after_over_constant'].median():.3f}."]
+    if len(ok) >= 3:
+        rho = ok[["after_over_constant", "paper_after"]].rank().corr().iloc[0, 1]
+        out.append(f"{t.id}: rank correlation between our after/best-constant and the "
+                   f"paper's DTW over {len(ok)} cells: {rho:.2f}.")
+    if "carry_over" in s and s["carry_over"].notna().any():
+        out.append(f"{t.id}: carry-over DTW / best constant, median "
+                   f"{(s['carry_over'] / s['best_constant']).median():.2f}.")
+    return out
+
+
+def _first_stage_curves(records, seeds, triples, c) -> CurveFigure:
+    panels = []
+    for t in triples:
+        hs = []
+        bc = None
+        for s in seeds:
+            rec = record_of(records, EXPERIMENT, t, s)
+            if rec is not None:
+                hs.append(history(rec["stages"][0]))
+                bc = rec["stages"][0]["best_constant"]
+        if hs:
+            panels.append(Panel(f"4 DOF → {world.label(t)}", [band(hs, "best DTW")],
+                                hlines=[(bc, "best-constant DTW")]))
+    return CurveFigure("table4_curves", f"Table 4: first adaptive stage, 4 → 3 DOF ({c} "
+                       "cycles, median and IQR)", panels, ncols=4,
+                       caption="Learning curves of the first stage (from scratch).")
+
+
+def _chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
+    """Table 5: the whole chain to each target, stages end to end (the jumps are switches)."""
+    panels = []
+    for target in triples + pairs + singles:
+        chains = []
+        bc = None
+        for t in triples:
+            for s in seeds:
+                rec = record_of(records, EXPERIMENT, t, s)
+                if rec is None:
+                    continue
+                by = {st["label"]: st for st in rec["stages"]}
+                if target == t:
+                    paths = [[f"{world.ALL4}>{t}"]]
+                elif world.dof(target) == 2 and world.is_subset(target, t):
+                    paths = [[f"{world.ALL4}>{t}", f"{t}>{target}"]]
+                elif world.dof(target) == 1:
+                    paths = [[f"{world.ALL4}>{t}", f"{t}>{p}", f"{t}>{p}>{target}"]
+                             for p in pairs if world.is_subset(p, t)
+                             and world.is_subset(target, p)]
+                else:
+                    paths = []
+                for path in paths:
+                    if all(lab in by for lab in path):
+                        chains.append(np.concatenate([history(by[lab]) for lab in path]))
+                        bc = by[path[-1]]["best_constant"]
+        if chains:
+            depth = len(chains[0]) // c
+            panels.append(Panel(f"→ {world.label(target)}", [band(chains, "best DTW")],
+                                hlines=[(bc, "best-constant DTW of the target")],
+                                vlines=[(k * c, "stage switch") for k in range(1, depth)]))
+    return CurveFigure("table5_chains", f"Table 5: chains from the 4-DOF movement, stages end "
+                       f"to end ({c} cycles each; median and IQR over seeds and chains)",
+                       panels, ncols=5, caption="Each panel is the chain that ends in its "
+                       "movement; the jump after each switch is the carry-over.")

@@ -1,0 +1,115 @@
+"""What the experiment modules share: the paper's values, spread across seeds, curve bands,
+and the :class:`ExperimentResult` every experiment returns."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+
+import numpy as np
+import pandas as pd
+
+from anmrehab.experiments.runs import stage_history
+from anmrehab.metrics import improvement_rate
+from anmrehab.report.figures import Band
+
+__all__ = [
+    "ExperimentResult",
+    "band",
+    "paper_frame",
+    "paper_values",
+    "rate",
+    "record_of",
+    "spread",
+    "summarise",
+]
+
+STATS = ("q25", "q75", "min", "max")
+
+
+@dataclass
+class ExperimentResult:
+    """Tables and figures of one experiment, plus what it measures."""
+
+    name: str  # "perpetual", "adaptive", ...
+    title: str
+    description: str  # what is measured and how we ran it (Markdown)
+    tables: list = field(default_factory=list)  # report.tables.Table
+    figures: list = field(default_factory=list)  # report.figures.*Figure
+    discussion: list[str] = field(default_factory=list)  # what differs and why (Markdown)
+
+
+@lru_cache(maxsize=1)
+def paper_values() -> dict:
+    """The paper's published numbers (``paper_values.json``, typed in from the paper)."""
+    text = resources.files("anmrehab.experiments").joinpath("paper_values.json").read_text(
+        encoding="utf-8")
+    return json.loads(text)
+
+
+def paper_frame(table: str) -> pd.DataFrame:
+    """One paper table's records as a frame; value columns are prefixed ``paper_``."""
+    t = paper_values()["tables"][str(table)]
+    df = pd.DataFrame(t["records"])
+    return df.rename(columns={v: f"paper_{v}" for v in t["values"]})
+
+
+def spread(values) -> dict:
+    """Median, quartiles and range of the finite values (NaN if there are none)."""
+    v = np.asarray([x for x in values if x is not None and math.isfinite(x)], float)
+    if v.size == 0:
+        return {"median": math.nan, **{s: math.nan for s in STATS}, "n": 0}
+    q25, med, q75 = np.quantile(v, [0.25, 0.5, 0.75])
+    return {"median": float(med), "q25": float(q25), "q75": float(q75),
+            "min": float(v.min()), "max": float(v.max()), "n": int(v.size)}
+
+
+def summarise(per_seed: pd.DataFrame, keys: list[str], measures: list[str]) -> pd.DataFrame:
+    """One row per distinct ``keys`` (in first-seen order): each measure's median as ``m``
+    and ``m_q25``, ``m_q75``, ``m_min``, ``m_max``; plus ``n_seeds``."""
+    rows = []
+    for key_vals, grp in per_seed.groupby(keys, sort=False):
+        key_vals = key_vals if isinstance(key_vals, tuple) else (key_vals,)
+        row = dict(zip(keys, key_vals, strict=True))
+        row["n_seeds"] = int(grp["seed"].nunique())
+        for m in measures:
+            s = spread(grp[m].tolist())
+            row[m] = s["median"]
+            for k in STATS:
+                row[f"{m}_{k}"] = s[k]
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def rate(v1: float, v2: float) -> float:
+    """Eq. 4 improvement rate, NaN where it is undefined (v1 ≤ 0 or a value missing)."""
+    if not (math.isfinite(v1) and math.isfinite(v2)) or v1 <= 0:
+        return math.nan
+    return improvement_rate(v1, v2)
+
+
+def band(histories: list[np.ndarray], label: str, *, start: int = 1,
+         color: str | None = None, style: str = "-") -> Band:
+    """A median/IQR :class:`Band` of equal-length histories (cycle ``start`` first)."""
+    h = np.vstack(histories)
+    q25, med, q75 = np.quantile(h, [0.25, 0.5, 0.75], axis=0)
+    x = np.arange(start, start + h.shape[1])
+    return Band(label, x, med, q25, q75, color=color, style=style)
+
+
+def record_of(records: dict, experiment: str, key: str, seed: int) -> dict | None:
+    return records.get(f"{experiment}/{key}.s{seed}")
+
+
+def stage_by_label(record: dict, label: str) -> dict:
+    for st in record["stages"]:
+        if st["label"] == label:
+            return st
+    raise KeyError(label)
+
+
+def history(stage: dict) -> np.ndarray:
+    return stage_history(stage)

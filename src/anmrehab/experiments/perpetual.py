@@ -1,0 +1,169 @@
+"""Perpetual learning, Table 3 (§4.1.1): each of the 15 movements learned from scratch.
+
+One run per (movement, seed): the input is the seed's random movement [paper, Table 2:
+"randomly changing movement trajectories"], the target the movement's preset trajectory. The
+run lasts ``scale.perpetual_cycles`` (2,000) cycles and is read at ``scale.report_cycle``
+(600): DTW, improvement rate (Eq. 4, from the first cycle's DTW) and R² of the learned
+trajectory, and the DTW at the end. Beside them: the best-constant DTW of each target (SPEC
+§1.4), the floor a flat line reaches, so that an improvement rate can be read for what it is.
+
+These runs also serve Table 8 as its "without TL" side.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from anmrehab.experiments import world
+from anmrehab.experiments.common import (
+    ExperimentResult,
+    band,
+    history,
+    paper_frame,
+    rate,
+    record_of,
+    summarise,
+)
+from anmrehab.experiments.runs import RunSpec, Stage, at_cycle
+from anmrehab.experiments.scales import Scale
+from anmrehab.report.figures import BarFigure, BarSeries, CurveFigure, Panel
+from anmrehab.report.tables import Column, Table
+
+__all__ = ["EXPERIMENT", "specs", "tables"]
+
+EXPERIMENT = "perpetual"
+MEASURES = ["dtw_first", "dtw_report", "rate_report", "r2_report", "dtw_final", "rate_final",
+            "r2_final", "report_over_constant"]
+
+
+def targets(scale: Scale) -> list[str]:
+    allowed = scale.allowed()
+    return [c for c in world.combos() if allowed is None or c in allowed]
+
+
+def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+    params = scale.params()
+    snaps = tuple(sorted({scale.report_cycle, scale.perpetual_cycles}))
+    return [RunSpec(EXPERIMENT, c, s,
+                    (Stage(world.RANDOM, c, scale.perpetual_cycles, snapshots=snaps, label=c),),
+                    params)
+            for c in targets(scale) for s in seeds]
+
+
+def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+    rows = []
+    rc, fc = str(scale.report_cycle), str(scale.perpetual_cycles)
+    for c in targets(scale):
+        for s in seeds:
+            rec = record_of(records, EXPERIMENT, c, s)
+            if rec is None:
+                continue
+            st = rec["stages"][0]
+            first, rep = st["first"], st["snapshots"][rc]["dtw"]
+            final = st["final"]
+            rows.append({"target": c, "seed": s, "dof": world.dof(c),
+                         "best_constant": st["best_constant"], "dtw_first": first,
+                         "dtw_report": rep, "rate_report": rate(first, rep),
+                         "r2_report": st["snapshots"][rc]["r2"], "dtw_final": final,
+                         "rate_final": rate(first, final), "r2_final": st["snapshots"][fc]["r2"],
+                         "report_over_constant": rep / st["best_constant"]})
+    return pd.DataFrame(rows)
+
+
+def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+    ps = per_seed(records, scale, seeds)
+    summ = summarise(ps, ["target"], MEASURES)
+    const = ps.groupby("target", sort=False)["best_constant"].first()
+    summ.insert(1, "dof", [world.dof(c) for c in summ["target"]])
+    summ.insert(2, "best_constant", [const[c] for c in summ["target"]])
+    summ = summ.merge(paper_frame("3"), on="target", how="left")
+    summ.insert(1, "movement", [world.label(c) for c in summ["target"]])
+    r, f = scale.report_cycle, scale.perpetual_cycles
+    cols = [
+        Column(f"DTW at cycle {r}", "dtw_report", "paper_dtw_600"),
+        Column(f"improvement rate at {r}, %", "rate_report", "paper_improvement_rate_pct",
+               fmt=".1f"),
+        Column(f"R² at {r}", "r2_report", "paper_r2"),
+        Column(f"DTW at cycle {f}", "dtw_final"),
+        Column("DTW at cycle 1", "dtw_first"),
+        Column("best-constant DTW", "best_constant", spread=False),
+        Column(f"DTW at {r} / best constant", "report_over_constant", fmt=".3f"),
+    ]
+    t3 = Table(
+        id="table3", title=f"Table 3: perpetual learning, DTW at cycle {r}, improvement rate "
+        f"and R² (runs continue to cycle {f})",
+        keys=["movement"], key_headers=["movement"], summary=summ, per_seed=ps, columns=cols,
+        paper_tables=("3",),
+        notes=[
+            "Ours: median [q25–q75] across seeds; the paper: its single run.",
+            "Improvement rate (Eq. 4) from the DTW after the first cycle (v1) to the DTW at "
+            f"cycle {r} (v2).",
+            "Best-constant DTW: Σ |target − per-axis median|, the DTW of the best flat line. "
+            "A learned trajectory worth the name is well below it.",
+            "DTW units differ: ours are metres (fingertip x, y, z summed over the three "
+            "per-axis DTWs, Eq. 3); the paper's V-REP units are not stated. Compare rates, R² "
+            "and the ratio to the best constant, not raw DTWs.",
+        ],
+        findings=_findings(summ),
+    )
+    return ExperimentResult(
+        name=EXPERIMENT, title="Perpetual learning (Table 3)",
+        description=(
+            f"Each of the {len(summ)} movements is learned from scratch, with the seed's "
+            f"random movement as input, for {f} cycles, and read at cycle {r} "
+            f"({len(seeds)} seeds)."),
+        tables=[t3], figures=[_curves(records, scale, seeds, summ), _rate_bars(summ, r)],
+    )
+
+
+def _findings(summ: pd.DataFrame) -> list[str]:
+    out = []
+    if summ.empty:
+        return out
+    ours, paper = summ["rate_report"], summ["paper_improvement_rate_pct"]
+    out.append(f"Median improvement rate over the movements: ours {np.nanmedian(ours):.1f} %, "
+               f"the paper's {np.nanmedian(paper):.1f} %.")
+    out.append("Median DTW at the report cycle relative to the best constant: "
+               f"{np.nanmedian(summ['report_over_constant']):.3f} "
+               f"(range {summ['report_over_constant'].min():.3f}–"
+               f"{summ['report_over_constant'].max():.3f}).")
+    out.append(f"R² at the report cycle: ours median {np.nanmedian(summ['r2_report']):.2f} "
+               f"(lowest {summ['r2_report'].min():.2f}), the paper's median "
+               f"{np.nanmedian(summ['paper_r2']):.2f} (lowest {summ['paper_r2'].min():.2f}).")
+    return out
+
+
+def _curves(records: dict, scale: Scale, seeds: list[int], summ: pd.DataFrame) -> CurveFigure:
+    panels = []
+    for c, bc in zip(summ["target"], summ["best_constant"], strict=True):
+        hs = [history(rec["stages"][0]) for s in seeds
+              if (rec := record_of(records, EXPERIMENT, c, s)) is not None]
+        panels.append(Panel(world.label(c), [band(hs, "ANM best DTW (median, IQR)")],
+                            hlines=[(bc, "best-constant DTW")],
+                            vlines=[(scale.report_cycle, f"cycle {scale.report_cycle}")]))
+    return CurveFigure(
+        id="table3_curves", title=f"Table 3, perpetual learning: best DTW per cycle "
+        f"(median and IQR over {len(seeds)} seeds)", panels=panels, ncols=5, sharey=False,
+        caption="Learning curves of the perpetual runs; dashed: the best-constant DTW of the "
+        "target; dotted: the report cycle.")
+
+
+def _rate_bars(summ: pd.DataFrame, r: int) -> BarFigure:
+    return BarFigure(
+        id="table3_rates", title=f"Table 3: improvement rate at cycle {r}, ours against the "
+        "paper's", groups=[world.label(c) for c in summ["target"]],
+        series=[BarSeries("ours (median, IQR)", summ["rate_report"].to_numpy(),
+                          summ["rate_report_q25"].to_numpy(),
+                          summ["rate_report_q75"].to_numpy()),
+                BarSeries("paper (single run)", summ["paper_improvement_rate_pct"].to_numpy(),
+                          summ["paper_improvement_rate_pct"].to_numpy(),
+                          summ["paper_improvement_rate_pct"].to_numpy())],
+        ylabel="improvement rate, %",
+        caption="Improvement rate (Eq. 4) from the first cycle to the report cycle.")
+
+
+def at(records: dict, target: str, seed: int, cycle: int) -> float:
+    """Best DTW of the perpetual run of ``target`` after ``cycle`` cycles (NaN if missing)."""
+    rec = record_of(records, EXPERIMENT, target, seed)
+    return float("nan") if rec is None else at_cycle(rec["stages"][0], cycle)

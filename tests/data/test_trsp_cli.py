@@ -1,0 +1,103 @@
+"""`anmrehab trsp ...`: exit codes, outputs, and the synthetic label on everything."""
+
+import json
+
+import pandas as pd
+import pytest
+
+from anmrehab.cli import main
+
+
+def run(argv, capsys):
+    try:
+        main(argv)
+        code = 0
+    except SystemExit as exc:
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    root = tmp_path_factory.mktemp("trsp")
+    from anmrehab.data.trsp.synth import write_synthetic
+
+    write_synthetic(root, seed=0, profile="tiny")
+    return root
+
+
+def test_synth_then_info(tmp_path, capsys):
+    code, out, _ = run(["trsp", "synth", "--out", str(tmp_path), "--seed", "2",
+                        "--profile", "tiny"], capsys)  # fmt: skip
+    assert code == 0 and "SYNTHETIC DATA" in out
+    code, out, err = run(["trsp", "info", str(tmp_path)], capsys)
+    assert code == 0
+    assert "SYNTHETIC DATA" in out and "seed 2" in out
+    assert "H02: Rch_Fwr_Bck_R, Rch_Sd2Sd_Bck_R" in out
+    assert "warnings: none" in out
+    code, _, err = run(["trsp", "synth", "--out", str(tmp_path), "--profile", "tiny"], capsys)
+    assert code == 2 and err.startswith("anmrehab: error:") and "--force" in err
+    assert err.count("\n") == 1
+
+
+def test_info_reports_warnings(tmp_path, capsys):
+    trial = tmp_path / "data_new" / "H01" / "Rch_Fwr_Bck_L"
+    trial.mkdir(parents=True)
+    (trial / "Joint_Positions.csv").write_text("0,0,0\n" * 30)
+    (trial / "Labels.csv").write_text("1\n")
+    (tmp_path / "data_new" / "H01" / "Rch_Wave_L").mkdir()
+    code, out, _ = run(["trsp", "info", str(tmp_path)], capsys)
+    assert code == 0
+    assert "SYNTHETIC" not in out
+    assert "not a multiple of 25" in out and "'Rch_Wave_L' is not a task name" in out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["trsp", "info", "/no/such/folder"],
+        ["trsp", "match", "{tiny}", "--movement", "Fwr", "--side", "L", "--out", "{out}"],
+        ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--side", "X", "--out", "{out}"],
+        ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--side", "L", "--metric", "cos",
+         "--out", "{out}"],
+        ["trsp", "synth", "--out", "{out}", "--profile", "huge"],
+        ["trsp", "synth", "--out", "{out}", "--seed", "-3"],
+        ["trsp", "cluster", "{out}", "--out", "{out}"],
+    ],
+)  # fmt: skip
+def test_bad_input_is_one_line_exit_2(argv, tiny, tmp_path, capsys):
+    argv = [a.format(tiny=tiny, out=tmp_path / "o") for a in argv]
+    (tmp_path / "o").mkdir()
+    code, _, err = run(argv, capsys)
+    assert code == 2
+    assert err.startswith("anmrehab: error:") and err.count("\n") == 1
+
+
+def test_cluster_outputs(tiny, tmp_path, capsys):
+    out_dir = tmp_path / "out"
+    code, out, _ = run(["trsp", "cluster", str(tiny), "--out", str(out_dir)], capsys)
+    assert code == 0 and "SYNTHETIC DATA" in out
+    first = (out_dir / "clusters.csv").read_text().splitlines()[0]
+    assert first.startswith("# SYNTHETIC DATA")
+    table = pd.read_csv(out_dir / "clusters.csv", comment="#")
+    assert set(table.columns) >= {"subject", "cluster", "is_representative"}
+    assert len(list(out_dir.glob("dendrogram_*.png"))) == 4
+    assert (out_dir / "clusters.md").read_text().startswith("**SYNTHETIC DATA")
+    meta = json.loads((out_dir / "clusters.json").read_text())
+    assert meta["synthetic"] is True and meta["synthetic_info"]["seed"] == 0
+
+
+def test_match_outputs(tiny, tmp_path, capsys):
+    out_dir = tmp_path / "out"
+    argv = ["trsp", "match", str(tiny), "--movement", "sd2sd_bck", "--side", "L", "--out",
+            str(out_dir)]  # fmt: skip
+    code, out, _ = run(argv, capsys)
+    assert code == 0 and "SYNTHETIC DATA" in out
+    csv = out_dir / "match_Sd2Sd_Bck_L_euclidean.csv"
+    assert csv.read_text().startswith("# SYNTHETIC DATA")
+    M = pd.read_csv(csv, comment="#", index_col=0)
+    assert M.loc["P01"].isna().all() and (M.loc["P04"] > 0).all()  # NaN, never 0
+    assert (out_dir / "heatmap_Sd2Sd_Bck_L_euclidean.png").is_file()
+    assert (out_dir / "nearest_Sd2Sd_Bck_L_euclidean.csv").is_file()
+    assert "never 0" in (out_dir / "match_Sd2Sd_Bck_L_euclidean.md").read_text()

@@ -243,3 +243,34 @@ def test_learn_module_runs_as_script(tmp_path, files):
         text=True,
     )
     assert r.returncode == 0, r.stderr
+
+
+def test_cli_init_with_a_checkpoint_that_does_not_fit(tmp_path, files, capsys):
+    inp, tgt = files
+    learn_run(
+        inp,
+        tgt,
+        kind="cartesian",
+        cycles=2,
+        seed=1,
+        out=tmp_path / "src",
+        params=_params(),
+        plot=False,
+    )  # 6 neurons per subnet: 3 groups, not 4 motors
+    code, _, err = _cli(
+        capsys,
+        "learn",
+        "--input",
+        str(inp),
+        "--target",
+        str(tgt),
+        "--task",
+        "arm",
+        "--cycles",
+        "2",
+        "--out",
+        str(tmp_path / "r"),
+        "--init",
+        str(tmp_path / "src" / "checkpoint.npz"),
+    )
+    assert code == 2 and "do not split into 4 equal groups" in err and "Traceback" not in err

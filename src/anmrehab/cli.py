@@ -459,8 +459,8 @@ def trsp_info_command(path: str, strict: bool) -> None:
     for m, s in normal:
         main_table.add_column(f"{short[m]} {s}", justify="right", no_wrap=True)
         comp_table.add_column(f"LnFwr {short[m]} {s}", justify="right", no_wrap=True)
-    comp_table.add_column("other")
     repeated = False
+    other_lines = []
     for subj in ds.subjects():
         trials = ds.find(subject=subj)
         group = trials[0].group
@@ -471,25 +471,35 @@ def trsp_info_command(path: str, strict: bool) -> None:
         )
         others = [t for t in trials if t.compensation not in (None, "LnFwr")]
         others.sort(key=lambda t: (COMPENSATIONS.index(t.compensation), t.movement, t.side))
-        if group == "healthy" or others or any(t.compensation for t in trials):
+        if group == "healthy" or any(t.compensation for t in trials):
             comp_table.add_row(
-                subj,
-                *(cell(trials, m, s, "LnFwr", group == "healthy") for m, s in normal),
-                ", ".join(f"{t.task.label} {t.n_frames}" for t in others),
+                subj, *(cell(trials, m, s, "LnFwr", group == "healthy") for m, s in normal)
+            )
+        if others:
+            other_lines.append(
+                f"  {subj}: " + ", ".join(f"{t.task.label} {t.n_frames}" for t in others)
             )
     console.print(main_table)
     if repeated:
         console.print("a+b: the frames of repeated sessions _1 and _2")
     console.print(comp_table)
+    if other_lines:
+        console.print("other compensations (frames):")
+        for line in other_lines:
+            console.print(line, soft_wrap=True)
     n_frames = sum(t.n_frames for t in ds.trials)
     console.print(
         f"{len(ds.subjects())} subjects ({len(ds.subjects('healthy'))} healthy, "
         f"{len(ds.subjects('patient'))} patients), {len(ds)} trials, {n_frames} frames "
-        f"({n_frames / 30 / 60:.1f} min at 30 Hz)"
+        f"({n_frames / 30 / 60:.1f} min at 30 Hz)",
+        soft_wrap=True,
     )
     gaps = {s: g for s, g in ds.missing().items() if g}
     if gaps:
-        console.print("missing: " + "; ".join(f"{s}: {', '.join(g)}" for s, g in gaps.items()))
+        console.print(
+            "missing: " + "; ".join(f"{s}: {', '.join(g)}" for s, g in gaps.items()),
+            soft_wrap=True,
+        )
     else:
         console.print("missing: nothing")
     messages = list(ds.warnings) + [

@@ -59,6 +59,8 @@ def test_info_reports_warnings(tmp_path, capsys):
         ["trsp", "info", "/no/such/folder"],
         ["trsp", "match", "{tiny}", "--movement", "Fwr", "--side", "L", "--out", "{out}"],
         ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--side", "X", "--out", "{out}"],
+        ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--out", "{out}"],
+        ["trsp", "cluster", "{tiny}", "--side", "left-ish", "--out", "{out}"],
         ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--side", "L", "--metric", "cos",
          "--out", "{out}"],
         ["trsp", "synth", "--out", "{out}", "--profile", "huge"],

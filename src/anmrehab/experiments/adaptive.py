@@ -5,14 +5,16 @@ from the state the previous stage reached (SPEC §4), learning ``scale.adaptive_
 One run per (triple T, seed) holds the tree of stages below T:
 
 - ``4>T``: from scratch, input the 4-DOF movement, target T (Table 4; Table 5's triples);
-- ``T>Y``: from the end of ``4>T``, input T, target Y, for every pair and single Y (Table 6;
+- ``4>T>Y``: from the end of ``4>T``, input T, target Y, for every pair and single Y (Table 6;
   the paper's grid has every cell, so Y need not be a subset of T);
-- ``T>P>S``: from the end of ``T>P`` for each pair P ⊂ T, input P, target every single S
+- ``4>T>P>S``: from the end of ``4>T>P`` for each pair P ⊂ T, input P, target every single S
   (Table 7).
 
+(Stage labels are these paths, with the movements' names and ``4`` the 4-DOF movement.)
+
 Table 5 ("from four to three, then to two, and finally to one") follows the SPEC's chains of
-subsets: a pair's value is the stage ``T>P`` over the two triples T ⊃ P, a single's the stage
-``T>P>S`` over the six chains S ⊂ P ⊂ T. Table 7's row P is ``T>P>S`` over both T ⊃ P. Where
+subsets: a pair's value is the stage ``4>T>P`` over the two triples T ⊃ P, a single's the stage
+``4>T>P>S`` over the six chains S ⊂ P ⊂ T. Table 7's row P is ``4>T>P>S`` over both T ⊃ P. Where
 a cell pools several chains, each seed contributes the mean over its chains.
 
 Every cell shows the carry-over DTW (the inherited elite on the new task, before any cycle),
@@ -58,11 +60,12 @@ def stages_for(triple: str, scale: Scale) -> tuple[Stage, ...]:
     index = {}
     for y in pairs + singles:
         index[y] = len(stages)
-        stages.append(Stage(triple, y, c, after=0, label=f"{triple}>{y}"))
+        stages.append(Stage(triple, y, c, after=0, label=f"{world.ALL4}>{triple}>{y}"))
     for p in pairs:
         if world.is_subset(p, triple):
             for s in singles:
-                stages.append(Stage(p, s, c, after=index[p], label=f"{triple}>{p}>{s}"))
+                stages.append(Stage(p, s, c, after=index[p],
+                                    label=f"{world.ALL4}>{triple}>{p}>{s}"))
     return tuple(stages)
 
 
@@ -268,9 +271,10 @@ def _chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
                 if target == t:
                     paths = [[f"{world.ALL4}>{t}"]]
                 elif world.dof(target) == 2 and world.is_subset(target, t):
-                    paths = [[f"{world.ALL4}>{t}", f"{t}>{target}"]]
+                    paths = [[f"{world.ALL4}>{t}", f"{world.ALL4}>{t}>{target}"]]
                 elif world.dof(target) == 1:
-                    paths = [[f"{world.ALL4}>{t}", f"{t}>{p}", f"{t}>{p}>{target}"]
+                    a4 = world.ALL4
+                    paths = [[f"{a4}>{t}", f"{a4}>{t}>{p}", f"{a4}>{t}>{p}>{target}"]
                              for p in pairs if world.is_subset(p, t)
                              and world.is_subset(target, p)]
                 else:

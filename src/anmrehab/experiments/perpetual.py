@@ -81,10 +81,11 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
     summ.insert(1, "movement", [world.label(c) for c in summ["target"]])
     r, f = scale.report_cycle, scale.perpetual_cycles
     cols = [
-        Column(f"DTW at cycle {r}", "dtw_report", "paper_dtw_600"),
+        Column(f"DTW at cycle {r}", "dtw_report", "paper_dtw_600",
+               paper_header="DTW at cycle 600"),
         Column(f"improvement rate at {r}, %", "rate_report", "paper_improvement_rate_pct",
-               fmt=".1f"),
-        Column(f"R² at {r}", "r2_report", "paper_r2"),
+               fmt=".1f", paper_header="improvement rate at 600, %"),
+        Column(f"R² at {r}", "r2_report", "paper_r2", paper_header="R² at 600"),
         Column(f"DTW at cycle {f}", "dtw_final"),
         Column("DTW at cycle 1", "dtw_first"),
         Column("best-constant DTW", "best_constant", spread=False),

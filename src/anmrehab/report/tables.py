@@ -35,6 +35,7 @@ class Column:
     fmt: str = ".2f"
     spread: bool = True  # show [q25–q75] after the median
     suffix: str = ""  # e.g. " %"
+    paper_header: str | None = None  # header of the paper's column (default: ``header``)
 
 
 @dataclass
@@ -87,7 +88,7 @@ def display_frame(table: Table) -> pd.DataFrame:
         if col.ours is not None:
             headers.append(col.header)
         if col.paper is not None:
-            headers.append(f"{col.header} (paper)" if col.ours is not None else col.header)
+            headers.append(f"{col.paper_header or col.header} (paper)")
     rows = []
     for _, r in table.summary.iterrows():
         cells = [format_cell(r[k], "") if not isinstance(r[k], str) else r[k] for k in table.keys]

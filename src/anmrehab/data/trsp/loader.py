@@ -179,6 +179,8 @@ class Dataset:
         group: str | None = None,
     ) -> list[Trial]:
         """Trials matching every given field (``compensation=None`` means normal movements)."""
+        if group not in (None, "healthy", "patient"):
+            raise DatasetError(f"unknown group {group!r}; choose healthy or patient")
         subject = None if subject is None else normalise_subject(subject)
         movement = None if movement is None else normalise_movement(movement)
         side = None if side is None else normalise_side(side)

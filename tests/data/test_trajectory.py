@@ -108,3 +108,13 @@ def test_write_is_atomic(tmp_path, monkeypatch):
         write_csv(Trajectory(np.ones((4, 3))), path)
     assert path.read_text() == "x,y,z\n0,0,0\n1,1,1\n"  # the old file is intact
     assert [p.name for p in tmp_path.iterdir()] == ["a.csv"]  # no temporary left behind
+
+
+def test_written_files_get_normal_permissions(tmp_path):
+    import os
+    import stat
+
+    path = write_csv(Trajectory(np.ones((3, 3))), tmp_path / "p.csv")
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask

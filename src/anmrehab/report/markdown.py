@@ -9,6 +9,7 @@ and the run folder's manifest. Per table, :func:`write_report` writes a CSV (``<
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from anmrehab.atomic import atomic_write_text
@@ -92,10 +93,16 @@ def render_markdown(sections, manifest: dict, *, title: str) -> str:
 
 
 def write_report(out: str | Path, sections, manifest: dict, *,
-                 title: str = "Artificial World reproduction: Tables 3–11") -> list[Path]:
-    """Write every table (CSV, Markdown), figure (PNG), ``report.md`` and ``report.html``."""
+                 title: str = "Artificial World reproduction: Tables 3–11",
+                 figures: bool = True) -> list[Path]:
+    """Write every table (CSV, Markdown), figure (PNG), ``report.md`` and ``report.html``.
+
+    With ``figures=False`` no PNG is drawn and the reports leave the figures out.
+    """
     out = Path(out)
     written: list[Path] = []
+    if not figures:
+        sections = [dataclasses.replace(sec, figures=[]) for sec in sections]
     for sec in sections:
         for t in sec.tables:
             written += write_table(t, out)

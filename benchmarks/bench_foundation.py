@@ -21,8 +21,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from bench_dtw_parts import measure_dtw  # noqa: E402
-from bench_fk_parts import measure_fk  # noqa: E402
+from bench_dtw_parts import measure_dtw
+from bench_fk_parts import measure_fk
 
 
 def main() -> None:

@@ -24,7 +24,11 @@ import numpy as np
 
 from anmrehab import __version__
 from anmrehab.anm import ANM, ANMParams
-from anmrehab.anm.cytoskeleton import simulate_neuron_reference, simulate_population
+from anmrehab.anm.cytoskeleton import (
+    rule_args,
+    simulate_neuron_reference,
+    simulate_population,
+)
 from anmrehab.anm.encoding import encode_input
 from anmrehab.anm.genome import random_genome
 from anmrehab.arm.kinematics import workspace_bounds
@@ -50,16 +54,7 @@ def kernel_vs_reference(n_ref_neurons: int = 64, repeats: int = 30) -> dict:
     t_steps = p.window(lines.shape[0])
     raster = np.zeros((8, p.neurons_per_subnet, t_steps), np.uint8)
     which = np.ones((8, p.neurons_per_subnet), np.bool_)
-    args = (
-        lines,
-        p.delta_in,
-        np.asarray(p.delays, np.int64),
-        np.asarray(p.energies, np.int64),
-        np.asarray(p.thresholds, np.int64),
-        p.refractory_site,
-        p.refractory_neuron,
-        raster,
-    )
+    args = (lines, *rule_args(p), raster)
     simulate_population(*genome.arrays(), which, *args)  # compile
     t0 = time.perf_counter()
     for _ in range(repeats):

@@ -44,8 +44,28 @@ def _bounds(b, name: str) -> np.ndarray:
     return arr
 
 
+class _TargetMixin:
+    """What both tasks share: the target's reach checks and its best-constant DTW."""
+
+    target: np.ndarray
+    input_bounds: np.ndarray
+
+    def out_of_range(self) -> dict | None:
+        """Where the target leaves the box the decoder can produce (the input bounds: the
+        dataset's bounds, or the arm's fingertip workspace), if anywhere."""
+        lo, hi = self.input_bounds
+        bad = (self.target < lo) | (self.target > hi)
+        if not bad.any():
+            return None
+        return {"points": int(bad.any(axis=1).sum()), "lo": lo.tolist(), "hi": hi.tolist()}
+
+    def best_constant_dtw(self) -> float:
+        """DTW of the per-axis median of the target (SPEC §1.4): the flat line to beat."""
+        return best_constant_dtw(self.target)
+
+
 @dataclass
-class CartesianTask:
+class CartesianTask(_TargetMixin):
     """Eq. 2 outputs are the learned trajectory's x, y, z; fitness = DTW to the target.
 
     ``bounds`` (2, 3) are the dataset's fixed per-axis bounds: the input is normalised with
@@ -77,20 +97,9 @@ class CartesianTask:
         self._buf[:] = seqs.T
         return float(dtw3(self._buf, self.target))
 
-    def out_of_range(self) -> dict | None:
-        """Where the target leaves the decoder's range (``output_range="task"``), if anywhere."""
-        lo, hi = self.bounds
-        bad = (self.target < lo) | (self.target > hi)
-        if not bad.any():
-            return None
-        return {"points": int(bad.any(axis=1).sum()), "lo": lo.tolist(), "hi": hi.tolist()}
-
-    def best_constant_dtw(self) -> float:
-        return best_constant_dtw(self.target)
-
 
 @dataclass
-class ArmTask:
+class ArmTask(_TargetMixin):
     """Eq. 1 outputs are the angles of motors 1–4; the arm's fingertip path is scored by DTW.
 
     The input is normalised with the arm's fingertip workspace box; each motor's output spans
@@ -126,16 +135,6 @@ class ArmTask:
     def fitness(self, seqs: np.ndarray) -> float:
         self._fk(seqs, self._buf)
         return float(dtw3(self._buf, self.target))
-
-    def out_of_range(self) -> dict | None:
-        lo, hi = self.input_bounds
-        bad = (self.target < lo) | (self.target > hi)
-        if not bad.any():
-            return None
-        return {"points": int(bad.any(axis=1).sum()), "lo": lo.tolist(), "hi": hi.tolist()}
-
-    def best_constant_dtw(self) -> float:
-        return best_constant_dtw(self.target)
 
 
 def make_task(kind: str, input, target, *, bounds=None, name: str | None = None, warn: bool = True):

@@ -5,6 +5,7 @@ import pytest
 
 from anmrehab.anm import ANMParams
 from anmrehab.anm.cytoskeleton import (
+    rule_args,
     simulate_neuron_reference,
     simulate_population,
     simulate_population_parallel,
@@ -13,22 +14,11 @@ from anmrehab.anm.encoding import encode_input
 from anmrehab.anm.genome import Genome, random_genome
 
 
-def _kernel_args(p):
-    return (
-        p.delta_in,
-        np.asarray(p.delays, np.int64),
-        np.asarray(p.energies, np.int64),
-        np.asarray(p.thresholds, np.int64),
-        p.refractory_site,
-        p.refractory_neuron,
-    )
-
-
 def _run_fast(genome, lines, p, parallel=False):
     s, m = genome.ctype.shape[:2]
     raster = np.zeros((s, m, p.window(lines.shape[0])), np.uint8)
     fn = simulate_population_parallel if parallel else simulate_population
-    fn(*genome.arrays(), np.ones((s, m), np.bool_), lines, *_kernel_args(p), raster)
+    fn(*genome.arrays(), np.ones((s, m), np.bool_), lines, *rule_args(p), raster)
     return raster
 
 

@@ -29,7 +29,25 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-__all__ = ["simulate_neuron_reference", "simulate_population", "simulate_population_parallel"]
+__all__ = [
+    "rule_args",
+    "simulate_neuron_reference",
+    "simulate_population",
+    "simulate_population_parallel",
+]
+
+
+def rule_args(params) -> tuple:
+    """The rule constants of :class:`ANMParams` in the order the numba kernels take them:
+    ``(delta_in, delays, energies, thresholds, refractory_site, refractory_neuron)``."""
+    return (
+        params.delta_in,
+        np.asarray(params.delays, np.int64),
+        np.asarray(params.energies, np.int64),
+        np.asarray(params.thresholds, np.int64),
+        params.refractory_site,
+        params.refractory_neuron,
+    )
 
 
 # ----------------------------------------------------------------------------- reference

@@ -26,7 +26,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from anmrehab.anm.cytoskeleton import simulate_population, simulate_population_parallel
+from anmrehab.anm.cytoskeleton import (
+    rule_args,
+    simulate_population,
+    simulate_population_parallel,
+)
 from anmrehab.anm.encoding import Decoder, encode_input
 from anmrehab.anm.genome import Genome, random_genome
 from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_population
@@ -179,43 +183,19 @@ class ANM:
 
     # ------------------------------------------------------------------ simulation
     def _simulate(self, which: np.ndarray) -> int:
-        st, p = self.state, self.params
-        g = st.genome
+        st = self.state
         return self._sim(
-            g.ctype,
-            g.map_h,
-            g.map_v,
-            g.readin,
-            g.readout,
-            which,
-            st.input_lines,
-            p.delta_in,
-            np.asarray(p.delays, np.int64),
-            np.asarray(p.energies, np.int64),
-            np.asarray(p.thresholds, np.int64),
-            p.refractory_site,
-            p.refractory_neuron,
-            st.raster,
+            *st.genome.arrays(), which, st.input_lines, *rule_args(self.params), st.raster
         )
 
     def _simulate_elite(self) -> None:
-        st, p = self.state, self.params
-        e = st.elite
+        st = self.state
         raster = st.elite_raster[None]
         simulate_population(
-            e.ctype[None],
-            e.map_h[None],
-            e.map_v[None],
-            e.readin[None],
-            e.readout[None],
-            np.ones((1, raster.shape[1]), np.bool_),
+            *(a[None] for a in st.elite.arrays()),
+            np.ones(raster.shape[:2], np.bool_),
             st.input_lines,
-            p.delta_in,
-            np.asarray(p.delays, np.int64),
-            np.asarray(p.energies, np.int64),
-            np.asarray(p.thresholds, np.int64),
-            p.refractory_site,
-            p.refractory_neuron,
+            *rule_args(self.params),
             raster,
         )
 

@@ -887,7 +887,7 @@ def reproduce_world_command(scale, seeds, workers, scheduler, out, no_plot) -> N
         progress = Progress(
             TextColumn("[bold]runs {task.fields[runs]}"),
             BarColumn(),
-            TextColumn("{task.percentage:>3.0f}% of {task.total:,.0f} cycles"),
+            TextColumn("{task.percentage:>3.0f}% of {task.total:,.0f} cycles, elapsed"),
             TimeElapsedColumn(),
             TextColumn("left"),
             TimeRemainingColumn(),
@@ -896,7 +896,9 @@ def reproduce_world_command(scale, seeds, workers, scheduler, out, no_plot) -> N
         )
         try:
             with progress:
-                bar = progress.add_task("reproduce", total=max(p.cycles, 1), runs="")
+                bar = progress.add_task(
+                    "reproduce", total=max(p.cycles, 1), runs=f"{before}/{len(p.specs)}"
+                )
 
                 def on_run(done, total, cycles_done, cycles_total):
                     progress.update(bar, completed=cycles_done, runs=f"{done}/{total}")
@@ -918,12 +920,409 @@ def reproduce_world_command(scale, seeds, workers, scheduler, out, no_plot) -> N
     manifest = reproduce.finish(
         p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
     )
-    lines = [f"{len(p.specs)} runs ({len(p.specs) - before} run now, {before} already done), "
-             f"{p.cycles:,} cycles, {time.perf_counter() - t0:.1f} s on {ex.description}"]
+    lines = [
+        f"{len(p.specs)} runs ({len(p.specs) - before} run now, {before} already done), "
+        f"{p.cycles:,} cycles, {time.perf_counter() - t0:.1f} s on {ex.description}"
+    ]
     for sec in sections:
         for t in sec.tables:
             if t.id in ("table3", "table8"):
                 lines += [f"  {f}" for f in t.findings[:2]]
+    lines.append(f"wrote {len(written)} files to {out} (report.md, report.html)")
+    click.echo("\n".join(lines))
+
+
+# --- command: compare
+@cli.command("compare")
+@click.option(
+    "--suite",
+    default="world",
+    show_default=True,
+    metavar="world|toronto",
+    help="world: the 15 Artificial World movements, transfer (Table 8) and progressive "
+    "designs; toronto: the TRSP compensatory -> normal pairs (direct and progressive).",
+)
+@click.option(
+    "--scale",
+    default="quick",
+    show_default=True,
+    metavar="smoke|quick|paper",
+    help="smoke: seconds (tests); quick: a few minutes on 2 cores; paper: Table 8's budgets.",
+)
+@click.option(
+    "--seeds",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Seeds 0..K-1 [default: 10; 2 at smoke scale].",
+)
+@click.option(
+    "--data",
+    default=None,
+    metavar="PATH",
+    help="A TRSP folder for --suite toronto [default: the synthetic stand-in].",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Local worker processes [default: every core]; 1 runs serially in this process.",
+)
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="tcp://HOST:PORT",
+    help='Send the runs to this Dask scheduler instead (pip install "anmrehab[dask]").',
+)
+@click.option(
+    "--out",
+    "out",
+    required=True,
+    metavar="DIR",
+    help="Run folder: tables, figures, compare.md/html, manifest.json and runs/ (resumable).",
+)
+@click.option("--no-plot", is_flag=True, help="Skip the PNG figures.")
+def compare_command(suite, scale, seeds, data, workers, scheduler, out, no_plot) -> None:
+    """The ANM against random search, a plain GA, CMA-ES and bounds, at equal evaluations.
+
+    Writes per table a CSV (and one per seed), a Markdown table and PNG figures, plus
+    compare.md, compare.html and manifest.json, to --out. Finished runs are kept in DIR/runs/,
+    so the same command after an interruption resumes; a folder made with other settings is
+    refused.
+    """
+    import time
+
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from anmrehab.experiments import compare
+    from anmrehab.parallel import make_executor, parse_scheduler
+
+    t0 = time.perf_counter()
+    sc = compare.get_scale(scale)  # bad options fail at once, before any work
+    if scheduler is not None:
+        parse_scheduler(scheduler)
+    n_seeds = sc.default_seeds if seeds is None else seeds
+    p = compare.plan(suite, sc, n_seeds, out, data=data)
+    console = Console(stderr=True)
+    with make_executor(workers, scheduler, preload=("anmrehab.baselines",)) as ex:
+        manifest = compare.open_folder(p, executor=ex.description)
+        before = sum(p.store.path(s).is_file() for s in p.specs)
+        progress = Progress(
+            TextColumn("[bold]runs {task.fields[runs]}"),
+            BarColumn(),
+            TextColumn("{task.percentage:>3.0f}% of {task.total:,.0f} evaluations"),
+            TimeElapsedColumn(),
+            console=console,
+            disable=not console.is_terminal,
+        )
+        try:
+            with progress:
+                bar = progress.add_task("compare", total=max(p.cost, 1), runs="")
+
+                def on_run(done, total, evals_done, evals_total):
+                    progress.update(bar, completed=evals_done, runs=f"{done}/{total}")
+
+                records = compare.run(p, ex, on_run)
+        except KeyboardInterrupt:
+            done = sum(p.store.path(s).is_file() for s in p.specs)
+            click.echo(
+                f"anmrehab: interrupted with {done}/{len(p.specs)} runs recorded in {out}; "
+                "run the same command again to finish",
+                err=True,
+            )
+            sys.exit(130)
+    sections = compare.results(p, records)
+    manifest = compare.finish(p, manifest, records, wall_time_s=time.perf_counter() - t0)
+    written = compare.write_report(out, sections, manifest, figures=not no_plot)
+    manifest = compare.finish(p, manifest, records, wall_time_s=time.perf_counter() - t0)
+    lines = [
+        f"{len(p.specs)} runs ({len(p.specs) - before} run now, {before} already done), "
+        f"{p.cost:,} evaluations, {time.perf_counter() - t0:.1f} s on {ex.description}"
+    ]
+    for sec in sections:
+        for t in sec.tables:
+            lines += [f"  {f}" for f in t.findings[:5]]
+    lines.append(f"wrote {len(written)} files to {out} (compare.md, compare.html)")
+    click.echo("\n".join(lines))
+
+
+# --- command: plan
+_STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]  # rehab.progressive
+
+
+def _toronto_dataset(trsp: str | None, console):
+    """The TRSP dataset at ``trsp``, or the synthetic stand-in (seed 0, full profile) made in a
+    temporary folder; and its provenance."""
+    from rich.markup import escape
+
+    from anmrehab.experiments.toronto import banner, load_or_synthesize
+
+    if trsp is None:
+        console.print(
+            "no --trsp: generating the synthetic stand-in (seed 0, profile full) in a temporary "
+            "folder"
+        )
+    ds, info = load_or_synthesize(trsp)
+    flag = banner(info)
+    if flag:
+        console.print(f"[bold red]{escape(flag)}[/]", soft_wrap=True)
+    return ds, info, flag
+
+
+@cli.command("plan")
+@click.option("--patient", required=True, metavar="P01..P09", help="The patient to plan for.")
+@click.option("--movement", required=True, metavar="Fwr_Bck|Sd2Sd_Bck", callback=_trsp_movement)
+@click.option("--side", required=True, metavar="L|R", callback=_trsp_side)
+@click.option(
+    "--stages",
+    "k",
+    type=int,
+    default=2,
+    show_default=True,
+    help="K intermediate trajectories between the patient's movement and the healthy one; "
+    "the plan learns K + 1 stages (the paper: 2).",
+)
+@click.option(
+    "--scale",
+    default="quick",
+    show_default=True,
+    metavar="smoke|quick|paper",
+    help="Cycle counts and the 'until no improvement' rule (those of reproduce toronto).",
+)
+@click.option(
+    "--trsp",
+    default=None,
+    metavar="PATH",
+    help="TRSP dataset folder; without it the synthetic stand-in is generated (labelled "
+    "SYNTHETIC DATA everywhere).",
+)
+@click.option(
+    "--stage-input",
+    type=click.Choice(_STAGE_INPUTS),
+    default="previous_output",
+    show_default=True,
+    help="What stages 2.. take as input: the previous stage's learned output (the paper's), "
+    "the patient's movement, or the previous stage's target.",
+)
+@click.option(
+    "--warm-start",
+    type=click.Choice(["healthy", "none"]),
+    default="healthy",
+    show_default=True,
+    help="healthy: first learn the matched participant's compensatory → normal movement "
+    "(paper §4.2.2); none: stage 1 from scratch.",
+)
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
+@click.option("--out", "out", required=True, metavar="DIR", help="Folder for the plan's files.")
+@click.option("--no-plot", is_flag=True, help="Skip stages_3d.png.")
+def plan_command(
+    patient, movement, side, k, scale, trsp, stage_input, warm_start, seed, out, no_plot
+) -> None:
+    """A progressive rehabilitation plan for one patient, with joint angles for our arm.
+
+    Matches the patient to the nearest healthy LnFwr compensatory movement (Table 20), learns
+    K + 1 stages from the patient's movement to that participant's normal movement, and writes
+    per stage the target and learned trajectories, the DTW, and the joint-angle sequence
+    (CSV and JSON, with timestamps and reachability) that makes our arm's fingertip follow it;
+    plus stages_3d.png and plan.md.
+    """
+    from rich.console import Console
+    from rich.table import Table
+
+    from anmrehab.errors import OptionError
+    from anmrehab.experiments.toronto import get_scale
+    from anmrehab.rehab.plan import make_plan, prepare_plan
+    from anmrehab.rehab.plan_output import stage_rows, write_plan
+
+    if k < 1:
+        raise OptionError(
+            f"--stages {k}: give K ≥ 1 intermediate trajectories (the paper uses 2); with none "
+            f"the plan would be single-stage adaptive learning"
+        )
+    sc = get_scale(scale)
+    folder = _trsp_write_guard(out)
+    console = Console()
+    ds, info, flag = _toronto_dataset(trsp, console)
+    source = prepare_plan(ds, patient, movement, side)
+    console.print(
+        f"{source.patient} {source.task}: nearest healthy LnFwr movement {source.healthy} "
+        f"(distance {source.distance:.3f}); learning {k + 1} stages at scale {sc.name}"
+    )
+    plan = make_plan(
+        source,
+        k=k,
+        seed=seed,
+        params=sc.params(),
+        stage_input=stage_input,
+        stop=sc.stop,
+        warm_start=warm_start,
+        warm_cycles=sc.adaptive_cycles,
+    )
+    plan.settings.update({"scale": sc.name, "data": info})
+    command = (
+        f"anmrehab plan --patient {source.patient} --movement {source.movement} --side "
+        f"{source.side} --stages {k} --scale {sc.name}"
+        + (f" --trsp {trsp}" if trsp else "")
+        + f" --stage-input {stage_input} --warm-start {warm_start} --seed {seed} --out {out}"
+    )
+    try:
+        written = write_plan(plan, folder, banner=flag, command=command, figure=not no_plot)
+    except OSError as exc:
+        raise OptionError(
+            f"--out {out}: cannot write {exc.filename or 'there'} ({exc.strerror or exc})"
+        ) from None
+    table = Table(title=f"{source.patient} {source.task} → {source.healthy}'s normal movement")
+    for col in ("stage", "target", "cycles", "carry-over", "final DTW", "best const", "reach"):
+        table.add_column(col, justify="left" if col in ("stage", "target") else "right")
+    for r in stage_rows(plan):
+        co = r["carry_over_dtw"]
+        bad = r["unreachable_points"]
+        table.add_row(
+            str(r["stage"]),
+            r["target"],
+            str(r["cycles"]),
+            "–" if co is None else f"{co:.3f}",
+            f"{r['final_dtw']:.3f}",
+            f"{r['best_constant_dtw']:.3f}",
+            f"{r['points'] - bad}/{r['points']}"
+            + (f" [red](miss ≤ {r['max_residual_m']:.3f} m)[/]" if bad else ""),
+        )
+    console.print(table)
+    console.print(f"wrote {len(written)} files to {folder} (plan.md)")
+
+
+# --- command: reproduce toronto
+@reproduce_group.command("toronto")
+@click.option(
+    "--scale",
+    default="quick",
+    show_default=True,
+    metavar="smoke|quick|paper",
+    help="smoke: seconds (tests); quick: a few minutes; paper: 800-cycle runs and the full "
+    "stopping rule.",
+)
+@click.option(
+    "--seeds",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Seeds 0..K-1 [default: 3; 2 at smoke scale].",
+)
+@click.option(
+    "--trsp",
+    default=None,
+    metavar="PATH",
+    help="TRSP dataset folder; without it the synthetic stand-in is generated (labelled "
+    "SYNTHETIC DATA everywhere).",
+)
+@click.option(
+    "--bounds",
+    "bounds_scope",
+    type=click.Choice(["movement_side", "dataset"]),
+    default="movement_side",
+    show_default=True,
+    help="The learner's fixed bounds: those of each movement and arm, or the whole dataset's.",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Local worker processes [default: every core]; 1 runs serially in this process.",
+)
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="tcp://HOST:PORT",
+    help='Send the runs to this Dask scheduler instead (pip install "anmrehab[dask]").',
+)
+@click.option(
+    "--out",
+    "out",
+    required=True,
+    metavar="DIR",
+    help="Run folder: tables, figures, report.md/html, manifest.json and runs/ (resumable).",
+)
+@click.option("--no-plot", is_flag=True, help="Skip the PNG figures.")
+def reproduce_toronto_command(
+    scale, seeds, trsp, bounds_scope, workers, scheduler, out, no_plot
+) -> None:
+    """Tables 12-19 and 22-25 (Toronto) with several seeds; our numbers beside the paper's.
+
+    Writes per table a CSV, a Markdown table and PNG figures, plus report.md, report.html and
+    manifest.json, to --out. Every finished run is recorded in DIR/runs/, so the same command
+    after an interruption resumes where it stopped; a folder made with other settings or other
+    data is refused.
+    """
+    import time
+
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from anmrehab.experiments import toronto_reproduce as tr
+    from anmrehab.experiments.toronto import get_scale, prepare
+    from anmrehab.parallel import make_executor, parse_scheduler
+
+    t0 = time.perf_counter()
+    sc = get_scale(scale)  # bad options fail at once, before any work
+    if scheduler is not None:
+        parse_scheduler(scheduler)
+    n_seeds = sc.default_seeds if seeds is None else seeds
+    console = Console(stderr=True)
+    ds, info, _ = _toronto_dataset(trsp, console)
+    data = prepare(ds, info, bounds_scope=bounds_scope)
+    p = tr.plan(sc, n_seeds, out, data)
+    with make_executor(workers, scheduler, preload=("anmrehab.experiments.toronto",)) as ex:
+        manifest = tr.open_folder(p, executor=ex.description)
+        before = sum(p.store.path(s).is_file() for s in p.specs)
+        progress = Progress(
+            TextColumn("[bold]runs {task.fields[runs]}"),
+            BarColumn(),
+            TextColumn("{task.percentage:>3.0f}% of ≤ {task.total:,.0f} cycles"),
+            TimeElapsedColumn(),
+            TextColumn("left"),
+            TimeRemainingColumn(),
+            console=console,
+            disable=not console.is_terminal,
+        )
+        try:
+            with progress:
+                bar = progress.add_task(
+                    "reproduce", total=max(p.cycles, 1), runs=f"{before}/{len(p.specs)}"
+                )
+
+                def on_run(done, total, cycles_done, cycles_total):
+                    progress.update(bar, completed=cycles_done, runs=f"{done}/{total}")
+
+                records = tr.run(p, ex, on_run)
+        except KeyboardInterrupt:
+            done = sum(p.store.path(s).is_file() for s in p.specs)
+            click.echo(
+                f"anmrehab: interrupted with {done}/{len(p.specs)} runs recorded in {out}; "
+                "run the same command again to finish",
+                err=True,
+            )
+            sys.exit(130)
+    sections = tr.results(p, records)
+    manifest = tr.finish(
+        p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
+    )
+    written = tr.write_report(out, sections, manifest, figures=not no_plot)
+    manifest = tr.finish(
+        p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
+    )
+    lines = [
+        f"{len(p.specs)} runs ({len(p.specs) - before} run now, {before} already done), "
+        f"≤ {p.cycles:,} cycles, {time.perf_counter() - t0:.1f} s on {ex.description}"
+    ]
+    for sec in sections:
+        for t in sec.tables:
+            if t.id in ("table13", "table22", "table24", "toronto_bounds"):
+                lines += [f"  {t.id}: {f}" for f in t.findings[:2]]
     lines.append(f"wrote {len(written)} files to {out} (report.md, report.html)")
     click.echo("\n".join(lines))
 

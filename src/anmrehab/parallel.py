@@ -40,7 +40,7 @@ __all__ = [
 #: Seconds to wait for a Dask scheduler to answer before giving up with a clear error.
 CONNECT_TIMEOUT_S = 5.0
 #: Seconds to wait for a reachable Dask scheduler to have at least one worker.
-WORKER_TIMEOUT_S = 30.0
+WORKER_TIMEOUT_S = 15.0
 
 _ADDRESS = re.compile(
     r"^(?P<proto>tcp|tls)://(?P<host>\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.\-]+)"
@@ -91,6 +91,13 @@ class SerialExecutor(Executor):
             yield item, fn(item)
 
 
+def _ignore_sigint() -> None:
+    """Worker initializer: Ctrl-C is the caller's to handle; workers finish or are cancelled."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class ProcessExecutor(Executor):
     """A local pool of ``workers`` processes (``concurrent.futures`` on a forkserver)."""
 
@@ -106,7 +113,9 @@ class ProcessExecutor(Executor):
         ctx = mp.get_context(method)
         if method == "forkserver" and preload:
             ctx.set_forkserver_preload(list(preload))
-        self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+        self._pool = ProcessPoolExecutor(
+            max_workers=self.workers, mp_context=ctx, initializer=_ignore_sigint
+        )
 
     def map_unordered(self, fn, items):
         from concurrent.futures import FIRST_COMPLETED, wait
@@ -194,7 +203,9 @@ class DaskExecutor(Executor):
         futures = [self._client.submit(fn, item, pure=False) for item in items]
         index = {fut.key: i for i, fut in enumerate(futures)}
         try:
-            for fut, result in self._distributed.as_completed(futures, with_results=True):
+            for fut, result in self._distributed.as_completed(
+                futures, loop=self._client.loop, with_results=True
+            ):
                 yield items[index[fut.key]], result
         finally:
             self._client.cancel([f for f in futures if not f.done()])

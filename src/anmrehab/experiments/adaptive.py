@@ -38,13 +38,26 @@ from anmrehab.experiments.common import (
 )
 from anmrehab.experiments.runs import RunSpec, Stage
 from anmrehab.experiments.scales import Scale
-from anmrehab.report.figures import CurveFigure, Panel
+from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel
 from anmrehab.report.tables import Column, Table
 
 __all__ = ["EXPERIMENT", "specs", "tables"]
 
 EXPERIMENT = "adaptive"
 MEASURES = ["carry_over", "first", "after", "rate", "after_over_constant"]
+
+DISCUSSION = [
+    "The paper's Table 2 calls adaptive learning 'learn from scratch'; the SPEC chains the "
+    "stages, each from the state the last one reached. We follow the SPEC. Table 4 (the first "
+    "stage) starts from scratch either way.",
+    "The paper gives no stage length; at paper scale we use 600 cycles, the cycle Table 3 reports.",
+    "The input changes at every stage (4 DOF → triple → pair). The ANM's input acts as a time "
+    "code (SPEC §1.4), so the inherited elite's spike trains are recomputed and its output is "
+    "new: the carry-over DTW is as high as a random start's or higher, and a chain gives a "
+    "later stage little head start.",
+    "The paper fills every cell of Tables 6 and 7, so targets that are not subsets of the "
+    "source are learned the same way; the column 'subset' marks them.",
+]
 
 
 def _sets(scale: Scale):
@@ -64,16 +77,16 @@ def stages_for(triple: str, scale: Scale) -> tuple[Stage, ...]:
     for p in pairs:
         if world.is_subset(p, triple):
             for s in singles:
-                stages.append(Stage(p, s, c, after=index[p],
-                                    label=f"{world.ALL4}>{triple}>{p}>{s}"))
+                stages.append(
+                    Stage(p, s, c, after=index[p], label=f"{world.ALL4}>{triple}>{p}>{s}")
+                )
     return tuple(stages)
 
 
 def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
     triples, _, _ = _sets(scale)
     params = scale.params()
-    return [RunSpec(EXPERIMENT, t, s, stages_for(t, scale), params) for t in triples
-            for s in seeds]
+    return [RunSpec(EXPERIMENT, t, s, stages_for(t, scale), params) for t in triples for s in seeds]
 
 
 def _stage_rows(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
@@ -88,13 +101,22 @@ def _stage_rows(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
             for st in rec["stages"]:
                 path = st["label"].split(">")
                 carry = st["carry_over"]
-                rows.append({
-                    "triple": t, "path": st["label"], "depth": len(path) - 1, "from": st["input"],
-                    "to": st["target"], "seed": s,
-                    "carry_over": np.nan if carry is None else carry, "first": st["first"],
-                    "after": st["final"], "rate": rate(st["first"], st["final"]),
-                    "best_constant": st["best_constant"],
-                    "after_over_constant": st["final"] / st["best_constant"]})
+                rows.append(
+                    {
+                        "triple": t,
+                        "path": st["label"],
+                        "depth": len(path) - 1,
+                        "from": st["input"],
+                        "to": st["target"],
+                        "seed": s,
+                        "carry_over": np.nan if carry is None else carry,
+                        "first": st["first"],
+                        "after": st["final"],
+                        "rate": rate(st["first"], st["final"]),
+                        "best_constant": st["best_constant"],
+                        "after_over_constant": st["final"] / st["best_constant"],
+                    }
+                )
     return pd.DataFrame(rows)
 
 
@@ -104,14 +126,16 @@ def _pool(rows: pd.DataFrame, frm: str, mask: pd.Series) -> pd.DataFrame:
     if sel.empty:
         return sel
     agg = sel.groupby(["to", "seed"], sort=False).agg(
-        {**{m: "mean" for m in MEASURES}, "best_constant": "first", "path": "count"})
+        {**{m: "mean" for m in MEASURES}, "best_constant": "first", "path": "count"}
+    )
     agg = agg.rename(columns={"path": "chains"}).reset_index()
     agg.insert(0, "from", frm)
     return agg
 
 
-def _finish(ps: pd.DataFrame, paper_no: str, order_to: list[str], order_from: list[str],
-            subset_cells: bool) -> pd.DataFrame:
+def _finish(
+    ps: pd.DataFrame, paper_no: str, order_to: list[str], order_from: list[str], subset_cells: bool
+) -> pd.DataFrame:
     if ps.empty:
         return pd.DataFrame(columns=["from", "to", *MEASURES])
     ps = ps.copy()
@@ -124,8 +148,9 @@ def _finish(ps: pd.DataFrame, paper_no: str, order_to: list[str], order_from: li
     if "chains" in ps:
         summ["chains_per_seed"] = ps.groupby(["from", "to"], sort=False)["chains"].max().values
     if subset_cells:
-        summ["subset"] = [world.is_subset(t, f) for f, t in zip(summ["from"], summ["to"],
-                                                                  strict=True)]
+        summ["subset"] = [
+            world.is_subset(t, f) for f, t in zip(summ["from"], summ["to"], strict=True)
+        ]
     summ = summ.merge(paper_frame(paper_no), on=["from", "to"], how="left")
     summ.insert(0, "from_label", [world.label(f) for f in summ["from"]])
     summ.insert(1, "to_label", [world.label(t) for t in summ["to"]])
@@ -139,10 +164,11 @@ def _cols(with_first_paper: bool = False) -> list[Column]:
         Column("DTW after the stage", "after", "paper_after"),
     ]
     if with_first_paper:
-        cols.append(Column("improvement rate, %", "rate", "paper_improvement_rate_pct",
-                           fmt=".1f"))
-    cols += [Column("best-constant DTW", "best_constant", spread=False),
-             Column("after / best constant", "after_over_constant", fmt=".3f")]
+        cols.append(Column("improvement rate, %", "rate", "paper_improvement_rate_pct", fmt=".1f"))
+    cols += [
+        Column("best-constant DTW", "best_constant", spread=False),
+        Column("after / best constant", "after_over_constant", fmt=".3f"),
+    ]
     return cols
 
 
@@ -160,8 +186,9 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
     c = scale.adaptive_cycles
     lower = triples + pairs + singles
     if rows.empty:
-        rows = pd.DataFrame(columns=["triple", "path", "depth", "from", "to", "seed",
-                                     *MEASURES, "best_constant"])
+        rows = pd.DataFrame(
+            columns=["triple", "path", "depth", "from", "to", "seed", *MEASURES, "best_constant"]
+        )
     d1 = rows[rows["depth"] == 1].drop(columns=["triple", "path", "depth"])
     t4 = _finish(d1, "4", lower, [world.ALL4], False)
     # Table 5: chains of subsets from the 4-DOF movement
@@ -172,51 +199,105 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
     t5_parts.append(_pool(sub2, world.ALL4, pd.Series(True, index=sub2.index)))
     sub3 = d3[[world.is_subset(t, f) for f, t in zip(d3["from"], d3["to"], strict=True)]]
     t5_parts.append(_pool(sub3, world.ALL4, pd.Series(True, index=sub3.index)))
-    t5 = _finish(pd.concat([p for p in t5_parts if not p.empty] or [d1]), "5", lower,
-                 [world.ALL4], False)
-    t6 = _finish(d2.drop(columns=["triple", "path", "depth"]), "6", pairs + singles, triples,
-                 True)
+    t5 = _finish(
+        pd.concat([p for p in t5_parts if not p.empty] or [d1]), "5", lower, [world.ALL4], False
+    )
+    t6 = _finish(d2.drop(columns=["triple", "path", "depth"]), "6", pairs + singles, triples, True)
     t7_parts = [_pool(d3, p, d3["from"] == p) for p in pairs]
     t7_parts = [p for p in t7_parts if not p.empty]
     t7 = _finish(pd.concat(t7_parts) if t7_parts else d3, "7", singles, pairs, True)
 
     keys, heads = ["from_label", "to_label"], ["from", "to"]
     out = [
-        Table("table4", f"Table 4: adaptive learning from four to three DOF ({c} cycles per "
-              "stage, from scratch)", keys, heads, t4, d1, _cols(True), ("4",),
-              notes=COMMON_NOTES[:1]
-              + ["The first stage starts from scratch, so there is no carry-over."]),
-        Table("table5", "Table 5: from four to three DOF, then to two, finally to one (chains "
-              "of subsets)", keys, heads, t5, pd.concat(t5_parts) if t5_parts else d1,
-              _cols(), ("5",),
-              notes=COMMON_NOTES + [
-                  "Triples: the first stage; pairs: the second stage over the two triples "
-                  "that contain the pair; singles: the third stage over the six chains "
-                  "S ⊂ P ⊂ T. Each seed contributes the mean over its chains."]),
-        Table("table6", "Table 6: from three DOF to two and to one (each cell one stage from "
-              "the triple's state)", keys, heads, t6, d2, _cols() + [
-                  Column("subset of the source", "subset", spread=False, fmt="")], ("6",),
-              notes=COMMON_NOTES + [
-                  "The paper fills every cell, so targets that are not subsets of the source "
-                  "are learned too (column 'subset')."]),
-        Table("table7", "Table 7: from two DOF to one (the third stage of the chains "
-              "4 → T → P → S)", keys, heads, t7, d3, _cols() + [
-                  Column("subset of the source", "subset", spread=False, fmt="")], ("7",),
-              notes=COMMON_NOTES + [
-                  "Row P pools the chains through the two triples that contain P (mean per "
-                  "seed)."]),
+        Table(
+            "table4",
+            f"Table 4: adaptive learning from four to three DOF ({c} cycles per "
+            "stage, from scratch)",
+            keys,
+            heads,
+            t4,
+            d1,
+            _cols(True),
+            ("4",),
+            notes=[
+                *COMMON_NOTES[:1],
+                "The first stage starts from scratch, so there is no carry-over.",
+            ],
+        ),
+        Table(
+            "table5",
+            "Table 5: from four to three DOF, then to two, finally to one (chains of subsets)",
+            keys,
+            heads,
+            t5,
+            pd.concat(t5_parts) if t5_parts else d1,
+            _cols(),
+            ("5",),
+            notes=[
+                *COMMON_NOTES,
+                "Triples: the first stage; pairs: the second stage over the two triples "
+                "that contain the pair; singles: the third stage over the six chains "
+                "S ⊂ P ⊂ T. Each seed contributes the mean over its chains.",
+            ],
+        ),
+        Table(
+            "table6",
+            "Table 6: from three DOF to two and to one (each cell one stage from "
+            "the triple's state)",
+            keys,
+            heads,
+            t6,
+            d2,
+            [*_cols(), Column("subset of the source", "subset", spread=False, fmt="")],
+            ("6",),
+            notes=[
+                *COMMON_NOTES,
+                "The paper fills every cell, so targets that are not subsets of the source "
+                "are learned too (column 'subset').",
+            ],
+        ),
+        Table(
+            "table7",
+            "Table 7: from two DOF to one (the third stage of the chains 4 → T → P → S)",
+            keys,
+            heads,
+            t7,
+            d3,
+            [*_cols(), Column("subset of the source", "subset", spread=False, fmt="")],
+            ("7",),
+            notes=[
+                *COMMON_NOTES,
+                "Row P pools the chains through the two triples that contain P (mean per seed).",
+            ],
+        ),
     ]
     for t in out:
         t.findings = _findings(t)
-    figures = [_first_stage_curves(records, seeds, triples, c), _chain_curves(
-        records, seeds, triples, pairs, singles, c)]
+    figures = [
+        _first_stage_curves(records, seeds, triples, c),
+        _chain_curves(records, seeds, triples, pairs, singles, c),
+        _grid_figure(
+            "table6_grid",
+            "Table 6: DTW after the stage, from three DOF",
+            t6,
+            triples,
+            pairs + singles,
+        ),
+        _grid_figure(
+            "table7_grid", "Table 7: DTW after the stage, from two DOF", t7, pairs, singles
+        ),
+    ]
     return ExperimentResult(
-        name=EXPERIMENT, title="Adaptive learning (Tables 4–7)",
+        discussion=DISCUSSION,
+        name=EXPERIMENT,
+        title="Adaptive learning (Tables 4–7)",
         description=(
             f"Chains 4 → 3 → 2 → 1 DOF: each stage's input is the higher-DOF movement, its "
             f"target a lower-DOF one, and it starts from the state the previous stage reached; "
-            f"{c} cycles per stage, {len(seeds)} seeds."),
-        tables=out, figures=figures,
+            f"{c} cycles per stage, {len(seeds)} seeds."
+        ),
+        tables=out,
+        figures=figures,
     )
 
 
@@ -225,16 +306,22 @@ def _findings(t: Table) -> list[str]:
     if s.empty or s["paper_after"].isna().all():
         return []
     ok = s.dropna(subset=["after", "paper_after"])
-    out = [f"{t.id}: median DTW after the stage, ours {ok['after'].median():.2f} m against the "
-           f"paper's {ok['paper_after'].median():.2f}; ours / best constant median "
-           f"{ok['after_over_constant'].median():.3f}."]
+    out = [
+        f"{t.id}: median DTW after the stage, ours {ok['after'].median():.2f} m against the "
+        f"paper's {ok['paper_after'].median():.2f}; ours / best constant median "
+        f"{ok['after_over_constant'].median():.3f}."
+    ]
     if len(ok) >= 3:
         rho = ok[["after_over_constant", "paper_after"]].rank().corr().iloc[0, 1]
-        out.append(f"{t.id}: rank correlation between our after/best-constant and the "
-                   f"paper's DTW over {len(ok)} cells: {rho:.2f}.")
+        out.append(
+            f"{t.id}: rank correlation between our after/best-constant and the "
+            f"paper's DTW over {len(ok)} cells: {rho:.2f}."
+        )
     if "carry_over" in s and s["carry_over"].notna().any():
-        out.append(f"{t.id}: carry-over DTW / best constant, median "
-                   f"{(s['carry_over'] / s['best_constant']).median():.2f}.")
+        out.append(
+            f"{t.id}: carry-over DTW / best constant, median "
+            f"{(s['carry_over'] / s['best_constant']).median():.2f}."
+        )
     return out
 
 
@@ -249,11 +336,21 @@ def _first_stage_curves(records, seeds, triples, c) -> CurveFigure:
                 hs.append(history(rec["stages"][0]))
                 bc = rec["stages"][0]["best_constant"]
         if hs:
-            panels.append(Panel(f"4 DOF → {world.label(t)}", [band(hs, "best DTW")],
-                                hlines=[(bc, "best-constant DTW")]))
-    return CurveFigure("table4_curves", f"Table 4: first adaptive stage, 4 → 3 DOF ({c} "
-                       "cycles, median and IQR)", panels, ncols=4,
-                       caption="Learning curves of the first stage (from scratch).")
+            panels.append(
+                Panel(
+                    f"4 DOF → {world.label(t)}",
+                    [band(hs, "best DTW")],
+                    hlines=[(bc, "best-constant DTW")],
+                )
+            )
+    return CurveFigure(
+        "table4_curves",
+        f"Table 4: first adaptive stage, 4 → 3 DOF ({c} cycles, median and IQR)",
+        panels,
+        ncols=4,
+        caption="Learning curves of the first stage (from scratch).",
+        ylabel="best DTW (m)",
+    )
 
 
 def _chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
@@ -274,9 +371,11 @@ def _chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
                     paths = [[f"{world.ALL4}>{t}", f"{world.ALL4}>{t}>{target}"]]
                 elif world.dof(target) == 1:
                     a4 = world.ALL4
-                    paths = [[f"{a4}>{t}", f"{a4}>{t}>{p}", f"{a4}>{t}>{p}>{target}"]
-                             for p in pairs if world.is_subset(p, t)
-                             and world.is_subset(target, p)]
+                    paths = [
+                        [f"{a4}>{t}", f"{a4}>{t}>{p}", f"{a4}>{t}>{p}>{target}"]
+                        for p in pairs
+                        if world.is_subset(p, t) and world.is_subset(target, p)
+                    ]
                 else:
                     paths = []
                 for path in paths:
@@ -285,10 +384,45 @@ def _chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
                         bc = by[path[-1]]["best_constant"]
         if chains:
             depth = len(chains[0]) // c
-            panels.append(Panel(f"→ {world.label(target)}", [band(chains, "best DTW")],
-                                hlines=[(bc, "best-constant DTW of the target")],
-                                vlines=[(k * c, "stage switch") for k in range(1, depth)]))
-    return CurveFigure("table5_chains", f"Table 5: chains from the 4-DOF movement, stages end "
-                       f"to end ({c} cycles each; median and IQR over seeds and chains)",
-                       panels, ncols=5, caption="Each panel is the chain that ends in its "
-                       "movement; the jump after each switch is the carry-over.")
+            panels.append(
+                Panel(
+                    f"→ {world.label(target)}",
+                    [band(chains, "best DTW")],
+                    hlines=[(bc, "best-constant DTW of the target")],
+                    vlines=[(k * c, "stage switch") for k in range(1, depth)],
+                )
+            )
+    return CurveFigure(
+        "table5_chains",
+        f"Table 5: chains from the 4-DOF movement, stages end "
+        f"to end ({c} cycles each; median and IQR over seeds and chains)",
+        panels,
+        ncols=5,
+        caption="Each panel is the chain that ends in its "
+        "movement; the jump after each switch is the carry-over.",
+        ylabel="best DTW (m)",
+    )
+
+
+def _grid_figure(
+    fid: str, title: str, summ: pd.DataFrame, rows: list[str], cols: list[str]
+) -> HeatmapFigure:
+    """Ours (median after-DTW) beside the paper's, rows from, columns to."""
+
+    def grid(col):
+        g = np.full((len(rows), len(cols)), np.nan)
+        if col in summ:
+            for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):
+                if f in rows and t in cols:
+                    g[rows.index(f), cols.index(t)] = v
+        return g
+
+    r = [world.label(x) for x in rows]
+    k = [world.label(x) for x in cols]
+    return HeatmapFigure(
+        fid,
+        title,
+        [Grid("ours (median)", r, k, grid("after")), Grid("paper", r, k, grid("paper_after"))],
+        colorbar="DTW (own units)",
+        caption="Rows: the stage's input (the movement learned before); columns: its target.",
+    )

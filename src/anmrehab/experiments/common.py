@@ -45,8 +45,11 @@ class ExperimentResult:
 @lru_cache(maxsize=1)
 def paper_values() -> dict:
     """The paper's published numbers (``paper_values.json``, typed in from the paper)."""
-    text = resources.files("anmrehab.experiments").joinpath("paper_values.json").read_text(
-        encoding="utf-8")
+    text = (
+        resources.files("anmrehab.experiments")
+        .joinpath("paper_values.json")
+        .read_text(encoding="utf-8")
+    )
     return json.loads(text)
 
 
@@ -63,8 +66,14 @@ def spread(values) -> dict:
     if v.size == 0:
         return {"median": math.nan, **{s: math.nan for s in STATS}, "n": 0}
     q25, med, q75 = np.quantile(v, [0.25, 0.5, 0.75])
-    return {"median": float(med), "q25": float(q25), "q75": float(q75),
-            "min": float(v.min()), "max": float(v.max()), "n": int(v.size)}
+    return {
+        "median": float(med),
+        "q25": float(q25),
+        "q75": float(q75),
+        "min": float(v.min()),
+        "max": float(v.max()),
+        "n": int(v.size),
+    }
 
 
 def summarise(per_seed: pd.DataFrame, keys: list[str], measures: list[str]) -> pd.DataFrame:
@@ -91,8 +100,14 @@ def rate(v1: float, v2: float) -> float:
     return improvement_rate(v1, v2)
 
 
-def band(histories: list[np.ndarray], label: str, *, start: int = 1,
-         color: str | None = None, style: str = "-") -> Band:
+def band(
+    histories: list[np.ndarray],
+    label: str,
+    *,
+    start: int = 1,
+    color: str | None = None,
+    style: str = "-",
+) -> Band:
     """A median/IQR :class:`Band` of equal-length histories (cycle ``start`` first)."""
     h = np.vstack(histories)
     q25, med, q75 = np.quantile(h, [0.25, 0.5, 0.75], axis=0)

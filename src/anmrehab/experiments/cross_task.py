@@ -39,6 +39,15 @@ EXPERIMENT = "cross_task"
 TABLES = {1: "9", 2: "10", 3: "11"}
 MEASURES = ["source_final", "carry_over", "first", "first_over_constant"]
 
+DISCUSSION = [
+    "The paper reports only the first cycle after the switch. It states neither the source's "
+    "training length nor the input: we train the source (800 cycles at paper scale) with its "
+    "own movement as input, and keep that input after the switch.",
+    "The first-cycle DTW is mostly the distance from the source's learned output to the new "
+    "target (see the scatter against DTW(source, target)). It measures how alike two movements "
+    "are, as the paper intends, more than any learning.",
+]
+
 
 def _groups(scale: Scale) -> dict[int, list[str]]:
     allowed = scale.allowed()
@@ -69,10 +78,19 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
                     continue
                 src = rec["stages"][0]
                 for st in rec["stages"][1:]:
-                    rows.append({"dof": k, "from": a, "to": st["target"], "seed": s,
-                                 "source_final": src["final"], "carry_over": st["carry_over"],
-                                 "first": st["first"], "best_constant": st["best_constant"],
-                                 "first_over_constant": st["first"] / st["best_constant"]})
+                    rows.append(
+                        {
+                            "dof": k,
+                            "from": a,
+                            "to": st["target"],
+                            "seed": s,
+                            "source_final": src["final"],
+                            "carry_over": st["carry_over"],
+                            "first": st["first"],
+                            "best_constant": st["best_constant"],
+                            "first_over_constant": st["first"] / st["best_constant"],
+                        }
+                    )
     return pd.DataFrame(rows)
 
 
@@ -87,59 +105,91 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
         summ = summarise(ps, ["from", "to"], MEASURES)
         const = ps.groupby("to", sort=False)["best_constant"].first()
         summ["best_constant"] = [const[t] for t in summ["to"]]
-        summ["target_distance"] = [dtw(world.points(f), world.points(t))
-                                   for f, t in zip(summ["from"], summ["to"], strict=True)]
+        summ["target_distance"] = [
+            dtw(world.points(f), world.points(t))
+            for f, t in zip(summ["from"], summ["to"], strict=True)
+        ]
         summ = summ.merge(paper_frame(no), on=["from", "to"], how="left")
         summ.insert(0, "from_label", [world.label(f) for f in summ["from"]])
         summ.insert(1, "to_label", [world.label(t) for t in summ["to"]])
         cols = [
             Column("source DTW before the switch", "source_final"),
             Column("carry-over DTW", "carry_over"),
-            Column(f"DTW at cycle {scale.cross_cycles} after the switch", "first",
-                   "paper_first_cycle_dtw"),
+            Column(
+                f"DTW at cycle {scale.cross_cycles} after the switch",
+                "first",
+                "paper_first_cycle_dtw",
+            ),
             Column("best-constant DTW of the new target", "best_constant", spread=False),
             Column("first / best constant", "first_over_constant", fmt=".3f"),
             Column("DTW(source target, new target)", "target_distance", spread=False),
         ]
-        t = Table(f"table{no}", f"Table {no}: cross-task learning between {k}-DOF movements "
-                  f"(source learned {scale.cross_source_cycles} cycles)",
-                  ["from_label", "to_label"], ["from", "to"], summ, ps, cols, (no,),
-                  notes=[
-                      "Ours: median [q25–q75] across seeds; the paper: its single run. DTW "
-                      "units differ (ours: metres).",
-                      "The input stays the source movement's trajectory, so the transferred "
-                      "elite's output is unchanged by the switch: the carry-over DTW is the "
-                      "distance from the source's learned output to the new target.",
-                  ])
+        t = Table(
+            f"table{no}",
+            f"Table {no}: cross-task learning between {k}-DOF movements "
+            f"(source learned {scale.cross_source_cycles} cycles)",
+            ["from_label", "to_label"],
+            ["from", "to"],
+            summ,
+            ps,
+            cols,
+            (no,),
+            notes=[
+                "Ours: median [q25–q75] across seeds; the paper: its single run. DTW "
+                "units differ (ours: metres).",
+                "The input stays the source movement's trajectory, so the transferred "
+                "elite's output is unchanged by the switch: the carry-over DTW is the "
+                "distance from the source's learned output to the new target.",
+            ],
+        )
         t.findings = _findings(t)
         out.append(t)
         names = groups[k]
         labels = [world.label(n) for n in names]
-        heat.append(HeatmapFigure(
-            f"table{no}_grid", f"Table {no}: DTW after the first cycle on the new "
-            f"{k}-DOF target", [
-                Grid("ours (median)", labels, labels, _grid(summ, names, "first")),
-                Grid("paper", labels, labels, _grid(summ, names, "paper_first_cycle_dtw"))],
-            colorbar="DTW (own units)",
-            caption="Rows: the movement learned first; columns: the movement switched to."))
-        scatter.append(Series(f"{k} DOF", summ["target_distance"].to_numpy(float),
-                              summ["first"].to_numpy(float)))
+        heat.append(
+            HeatmapFigure(
+                f"table{no}_grid",
+                f"Table {no}: DTW after the first cycle on the new {k}-DOF target",
+                [
+                    Grid("ours (median)", labels, labels, _grid(summ, names, "first")),
+                    Grid("paper", labels, labels, _grid(summ, names, "paper_first_cycle_dtw")),
+                ],
+                colorbar="DTW (own units)",
+                caption="Rows: the movement learned first; columns: the movement switched to.",
+            )
+        )
+        scatter.append(
+            Series(
+                f"{k} DOF", summ["target_distance"].to_numpy(float), summ["first"].to_numpy(float)
+            )
+        )
     figures = heat
     if scatter:
-        figures.append(ScatterFigure(
-            "table9_11_distance", "Tables 9–11: first-cycle DTW against the distance between "
-            "the targets", scatter, "DTW(source target, new target), m",
-            "DTW after the first cycle (median), m", diagonal=True,
-            caption="Points near y = x: the first cycle keeps the source's output."))
+        figures.append(
+            ScatterFigure(
+                "table9_11_distance",
+                "Tables 9–11: first-cycle DTW against the distance between the targets",
+                scatter,
+                "DTW(source target, new target), m",
+                "DTW after the first cycle (median), m",
+                diagonal=True,
+                caption="Points near y = x: the first cycle keeps the source's output.",
+            )
+        )
         figures.append(_source_curves(records, scale, seeds, groups))
     return ExperimentResult(
-        name=EXPERIMENT, title="Cross-task learning (Tables 9–11)",
+        discussion=DISCUSSION,
+        name=EXPERIMENT,
+        title="Cross-task learning (Tables 9–11)",
         description=(
             f"Each 1-, 2- and 3-DOF movement is learned for {scale.cross_source_cycles} "
             f"cycles (its own trajectory as input), then switched to every other movement "
             f"of the same DOF; we read the DTW after {scale.cross_cycles} cycle. "
-            f"{len(seeds)} seeds."),
-        tables=out, figures=figures)
+            f"{len(seeds)} seeds."
+        ),
+        tables=out,
+        figures=figures,
+    )
 
 
 def _grid(summ: pd.DataFrame, names: list[str], col: str):
@@ -157,14 +207,17 @@ def _findings(t: Table) -> list[str]:
     s = t.summary.dropna(subset=["first"])
     if s.empty:
         return []
-    out = [f"{t.id}: first-cycle DTW / best constant of the new target, median "
-           f"{s['first_over_constant'].median():.2f} (range {s['first_over_constant'].min():.2f}"
-           f"–{s['first_over_constant'].max():.2f})."]
+    out = [
+        f"{t.id}: first-cycle DTW / best constant of the new target, median "
+        f"{s['first_over_constant'].median():.2f} (range {s['first_over_constant'].min():.2f}"
+        f"–{s['first_over_constant'].max():.2f})."
+    ]
     if len(s) >= 3:
         rho = s[["first", "target_distance"]].rank().corr().iloc[0, 1]
         both = s.dropna(subset=["paper_first_cycle_dtw"])
-        line = (f"{t.id}: rank correlation of the first-cycle DTW with DTW(source, target): "
-                f"{rho:.2f}")
+        line = (
+            f"{t.id}: rank correlation of the first-cycle DTW with DTW(source, target): {rho:.2f}"
+        )
         if len(both) >= 3:
             rp = both[["first", "paper_first_cycle_dtw"]].rank().corr().iloc[0, 1]
             line += f"; with the paper's first-cycle DTW: {rp:.2f}"
@@ -183,8 +236,19 @@ def _source_curves(records, scale, seeds, groups) -> CurveFigure:
                     hs.append(history(rec["stages"][0]))
                     bc = rec["stages"][0]["best_constant"]
             if hs:
-                panels.append(Panel(world.label(a), [band(hs, "best DTW (source)")],
-                                    hlines=[(bc, "best-constant DTW")]))
-    return CurveFigure("table9_11_sources", "Tables 9–11: learning the source movements "
-                       f"({scale.cross_source_cycles} cycles, input = the movement itself)",
-                       panels, ncols=5, caption="Median and IQR over seeds.")
+                panels.append(
+                    Panel(
+                        world.label(a),
+                        [band(hs, "best DTW (source)")],
+                        hlines=[(bc, "best-constant DTW")],
+                    )
+                )
+    return CurveFigure(
+        "table9_11_sources",
+        "Tables 9–11: learning the source movements "
+        f"({scale.cross_source_cycles} cycles, input = the movement itself)",
+        panels,
+        ncols=5,
+        caption="Median and IQR over seeds.",
+        ylabel="best DTW (m)",
+    )

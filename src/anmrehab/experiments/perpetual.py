@@ -33,8 +33,55 @@ from anmrehab.report.tables import Column, Table
 __all__ = ["EXPERIMENT", "specs", "tables"]
 
 EXPERIMENT = "perpetual"
-MEASURES = ["dtw_first", "dtw_report", "rate_report", "r2_report", "dtw_final", "rate_final",
-            "r2_final", "report_over_constant"]
+MEASURES = [
+    "dtw_first",
+    "dtw_report",
+    "rate_report",
+    "r2_report",
+    "r2_axes_report",
+    "dtw_final",
+    "rate_final",
+    "r2_final",
+    "report_over_constant",
+]
+
+DISCUSSION = [
+    "The paper reports one run per movement; we report the median and IQR over seeds. Read "
+    "the paper's value against our IQR: one run can land anywhere in it.",
+    "Raw DTWs are not comparable: our arm (MuJoCo, adult proportions, SPEC §2) and units "
+    "(metres) are not the paper's V-REP arm, whose units the paper does not state. Improvement "
+    "rates, R² and the ratio to the best constant are comparable.",
+    "Our input is one random movement per seed [paper: 'randomly changing movement "
+    "trajectories']; the paper does not say how its random inputs were drawn.",
+    "Movements whose fingertip path is short (shrug, swing, shrug + swing) have a small "
+    "best-constant DTW. A silent motor group outputs the top of its range (SPEC §1.4), so "
+    "holding the other motors still needs coincident spikes, and the learned path can stay "
+    "above the flat line even when the improvement rate looks like the paper's.",
+    "R²: the paper's very negative values (−3 to −17) are for the movements where one axis of "
+    "the fingertip barely moves (shrug, swing, side-lift, shrug + swing, shrug + side-lift). An "
+    "R² averaged over the x, y and z axes (scikit-learn's default for (N, 3) arrays) is "
+    "dominated by such an axis: see 'R² per axis' for shrug + swing and swing, whose still axis "
+    "moves a little here. An axis that is exactly still scores 0 by scikit-learn's convention. "
+    "The SPEC's R² over the flattened values has no such effect.",
+]
+
+
+def r2_per_axis(target, pred) -> float:
+    """The mean over x, y, z of each axis's R², what ``sklearn.metrics.r2_score`` returns for
+    (N, 3) arrays by default (``multioutput="uniform_average"``).
+
+    An axis that does not move (its variance below 1e-12 of the largest axis's: round-off)
+    scores 1 if matched exactly and 0 otherwise, as scikit-learn scores a constant axis. Shown
+    beside the SPEC's R² over the flattened values because an axis that barely moves makes this
+    one very negative, as in the paper's Table 3.
+    """
+    t, p = np.asarray(target, float), np.asarray(pred, float)
+    ss_res = ((t - p) ** 2).sum(axis=0)
+    ss_tot = ((t - t.mean(axis=0)) ** 2).sum(axis=0)
+    moves = ss_tot > 1e-12 * ss_tot.max()
+    r2 = np.where(ss_res == 0, 1.0, 0.0)
+    r2[moves] = 1.0 - ss_res[moves] / ss_tot[moves]
+    return float(r2.mean())
 
 
 def targets(scale: Scale) -> list[str]:
@@ -45,10 +92,17 @@ def targets(scale: Scale) -> list[str]:
 def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
     params = scale.params()
     snaps = tuple(sorted({scale.report_cycle, scale.perpetual_cycles}))
-    return [RunSpec(EXPERIMENT, c, s,
-                    (Stage(world.RANDOM, c, scale.perpetual_cycles, snapshots=snaps, label=c),),
-                    params)
-            for c in targets(scale) for s in seeds]
+    return [
+        RunSpec(
+            EXPERIMENT,
+            c,
+            s,
+            (Stage(world.RANDOM, c, scale.perpetual_cycles, snapshots=snaps, label=c),),
+            params,
+        )
+        for c in targets(scale)
+        for s in seeds
+    ]
 
 
 def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
@@ -62,12 +116,23 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
             st = rec["stages"][0]
             first, rep = st["first"], st["snapshots"][rc]["dtw"]
             final = st["final"]
-            rows.append({"target": c, "seed": s, "dof": world.dof(c),
-                         "best_constant": st["best_constant"], "dtw_first": first,
-                         "dtw_report": rep, "rate_report": rate(first, rep),
-                         "r2_report": st["snapshots"][rc]["r2"], "dtw_final": final,
-                         "rate_final": rate(first, final), "r2_final": st["snapshots"][fc]["r2"],
-                         "report_over_constant": rep / st["best_constant"]})
+            rows.append(
+                {
+                    "target": c,
+                    "seed": s,
+                    "dof": world.dof(c),
+                    "best_constant": st["best_constant"],
+                    "dtw_first": first,
+                    "dtw_report": rep,
+                    "rate_report": rate(first, rep),
+                    "r2_report": st["snapshots"][rc]["r2"],
+                    "r2_axes_report": r2_per_axis(world.points(c), st["snapshots"][rc]["output"]),
+                    "dtw_final": final,
+                    "rate_final": rate(first, final),
+                    "r2_final": st["snapshots"][fc]["r2"],
+                    "report_over_constant": rep / st["best_constant"],
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -81,20 +146,30 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
     summ.insert(1, "movement", [world.label(c) for c in summ["target"]])
     r, f = scale.report_cycle, scale.perpetual_cycles
     cols = [
-        Column(f"DTW at cycle {r}", "dtw_report", "paper_dtw_600",
-               paper_header="DTW at cycle 600"),
-        Column(f"improvement rate at {r}, %", "rate_report", "paper_improvement_rate_pct",
-               fmt=".1f", paper_header="improvement rate at 600, %"),
+        Column(f"DTW at cycle {r}", "dtw_report", "paper_dtw_600", paper_header="DTW at cycle 600"),
+        Column(
+            f"improvement rate at {r}, %",
+            "rate_report",
+            "paper_improvement_rate_pct",
+            fmt=".1f",
+            paper_header="improvement rate at 600, %",
+        ),
         Column(f"R² at {r}", "r2_report", "paper_r2", paper_header="R² at 600"),
+        Column(f"R² per axis at {r}", "r2_axes_report"),
         Column(f"DTW at cycle {f}", "dtw_final"),
         Column("DTW at cycle 1", "dtw_first"),
         Column("best-constant DTW", "best_constant", spread=False),
         Column(f"DTW at {r} / best constant", "report_over_constant", fmt=".3f"),
     ]
     t3 = Table(
-        id="table3", title=f"Table 3: perpetual learning, DTW at cycle {r}, improvement rate "
+        id="table3",
+        title=f"Table 3: perpetual learning, DTW at cycle {r}, improvement rate "
         f"and R² (runs continue to cycle {f})",
-        keys=["movement"], key_headers=["movement"], summary=summ, per_seed=ps, columns=cols,
+        keys=["movement"],
+        key_headers=["movement"],
+        summary=summ,
+        per_seed=ps,
+        columns=cols,
         paper_tables=("3",),
         notes=[
             "Ours: median [q25–q75] across seeds; the paper: its single run.",
@@ -105,16 +180,23 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
             "DTW units differ: ours are metres (fingertip x, y, z summed over the three "
             "per-axis DTWs, Eq. 3); the paper's V-REP units are not stated. Compare rates, R² "
             "and the ratio to the best constant, not raw DTWs.",
+            "R²: over the flattened (x, y, z) values (SPEC §3). 'R² per axis': the mean of the "
+            "three axes' R², what scikit-learn's r2_score gives for (N, 3) arrays; an axis that "
+            "barely moves makes it very negative.",
         ],
         findings=_findings(summ),
     )
     return ExperimentResult(
-        name=EXPERIMENT, title="Perpetual learning (Table 3)",
+        discussion=DISCUSSION,
+        name=EXPERIMENT,
+        title="Perpetual learning (Table 3)",
         description=(
             f"Each of the {len(summ)} movements is learned from scratch, with the seed's "
             f"random movement as input, for {f} cycles, and read at cycle {r} "
-            f"({len(seeds)} seeds)."),
-        tables=[t3], figures=[_curves(records, scale, seeds, summ), _rate_bars(summ, r)],
+            f"({len(seeds)} seeds)."
+        ),
+        tables=[t3],
+        figures=[_curves(records, scale, seeds, summ), _rate_bars(summ, r)],
     )
 
 
@@ -123,45 +205,77 @@ def _findings(summ: pd.DataFrame) -> list[str]:
     if summ.empty:
         return out
     ours, paper = summ["rate_report"], summ["paper_improvement_rate_pct"]
-    out.append(f"Median improvement rate over the movements: ours {np.nanmedian(ours):.1f} %, "
-               f"the paper's {np.nanmedian(paper):.1f} %.")
-    out.append("Median DTW at the report cycle relative to the best constant: "
-               f"{np.nanmedian(summ['report_over_constant']):.3f} "
-               f"(range {summ['report_over_constant'].min():.3f}–"
-               f"{summ['report_over_constant'].max():.3f}).")
-    out.append(f"R² at the report cycle: ours median {np.nanmedian(summ['r2_report']):.2f} "
-               f"(lowest {summ['r2_report'].min():.2f}), the paper's median "
-               f"{np.nanmedian(summ['paper_r2']):.2f} (lowest {summ['paper_r2'].min():.2f}).")
+    out.append(
+        f"Median improvement rate over the movements: ours {np.nanmedian(ours):.1f} %, "
+        f"the paper's {np.nanmedian(paper):.1f} %."
+    )
+    out.append(
+        "Median DTW at the report cycle relative to the best constant: "
+        f"{np.nanmedian(summ['report_over_constant']):.3f} "
+        f"(range {summ['report_over_constant'].min():.3f}–"
+        f"{summ['report_over_constant'].max():.3f})."
+    )
+    out.append(
+        f"R² at the report cycle: ours median {np.nanmedian(summ['r2_report']):.2f} "
+        f"(lowest {summ['r2_report'].min():.2f}), the paper's median "
+        f"{np.nanmedian(summ['paper_r2']):.2f} (lowest {summ['paper_r2'].min():.2f}); "
+        f"ours per axis median {np.nanmedian(summ['r2_axes_report']):.2f} (lowest "
+        f"{summ['r2_axes_report'].min():.2f})."
+    )
     return out
 
 
 def _curves(records: dict, scale: Scale, seeds: list[int], summ: pd.DataFrame) -> CurveFigure:
     panels = []
     for c, bc in zip(summ["target"], summ["best_constant"], strict=True):
-        hs = [history(rec["stages"][0]) for s in seeds
-              if (rec := record_of(records, EXPERIMENT, c, s)) is not None]
-        panels.append(Panel(world.label(c), [band(hs, "ANM best DTW (median, IQR)")],
-                            hlines=[(bc, "best-constant DTW")],
-                            vlines=[(scale.report_cycle, f"cycle {scale.report_cycle}")]))
+        hs = [
+            history(rec["stages"][0])
+            for s in seeds
+            if (rec := record_of(records, EXPERIMENT, c, s)) is not None
+        ]
+        panels.append(
+            Panel(
+                world.label(c),
+                [band(hs, "ANM best DTW (median, IQR)")],
+                hlines=[(bc, "best-constant DTW")],
+                vlines=[(scale.report_cycle, f"cycle {scale.report_cycle}")],
+            )
+        )
     return CurveFigure(
-        id="table3_curves", title=f"Table 3, perpetual learning: best DTW per cycle "
-        f"(median and IQR over {len(seeds)} seeds)", panels=panels, ncols=5, sharey=False,
+        id="table3_curves",
+        title=f"Table 3, perpetual learning: best DTW per cycle "
+        f"(median and IQR over {len(seeds)} seeds)",
+        panels=panels,
+        ncols=5,
+        sharey=False,
         caption="Learning curves of the perpetual runs; dashed: the best-constant DTW of the "
-        "target; dotted: the report cycle.")
+        "target; dotted: the report cycle.",
+        ylabel="best DTW (m)",
+    )
 
 
 def _rate_bars(summ: pd.DataFrame, r: int) -> BarFigure:
     return BarFigure(
-        id="table3_rates", title=f"Table 3: improvement rate at cycle {r}, ours against the "
-        "paper's", groups=[world.label(c) for c in summ["target"]],
-        series=[BarSeries("ours (median, IQR)", summ["rate_report"].to_numpy(),
-                          summ["rate_report_q25"].to_numpy(),
-                          summ["rate_report_q75"].to_numpy()),
-                BarSeries("paper (single run)", summ["paper_improvement_rate_pct"].to_numpy(),
-                          summ["paper_improvement_rate_pct"].to_numpy(),
-                          summ["paper_improvement_rate_pct"].to_numpy())],
+        id="table3_rates",
+        title=f"Table 3: improvement rate at cycle {r}, ours against the paper's",
+        groups=[world.label(c) for c in summ["target"]],
+        series=[
+            BarSeries(
+                "ours (median, IQR)",
+                summ["rate_report"].to_numpy(),
+                summ["rate_report_q25"].to_numpy(),
+                summ["rate_report_q75"].to_numpy(),
+            ),
+            BarSeries(
+                "paper (single run)",
+                summ["paper_improvement_rate_pct"].to_numpy(),
+                summ["paper_improvement_rate_pct"].to_numpy(),
+                summ["paper_improvement_rate_pct"].to_numpy(),
+            ),
+        ],
         ylabel="improvement rate, %",
-        caption="Improvement rate (Eq. 4) from the first cycle to the report cycle.")
+        caption="Improvement rate (Eq. 4) from the first cycle to the report cycle.",
+    )
 
 
 def at(records: dict, target: str, seed: int, cycle: int) -> float:

@@ -44,9 +44,15 @@ class Plan:
 
     def settings(self) -> dict:
         """What a run folder's results depend on; resuming requires all of it to match."""
-        return {"anmrehab_version": __version__, "record_format": RECORD_FORMAT,
-                "dataset": "world", "scale": self.scale.to_dict(), "seeds": list(self.seeds),
-                "params": self.params.to_dict(), "params_digest": self.params.digest()}
+        return {
+            "anmrehab_version": __version__,
+            "record_format": RECORD_FORMAT,
+            "dataset": "world",
+            "scale": self.scale.to_dict(),
+            "seeds": list(self.seeds),
+            "params": self.params.to_dict(),
+            "params_digest": self.params.digest(),
+        }
 
     def settings_digest(self) -> str:
         blob = json.dumps(self.settings(), sort_keys=True).encode()
@@ -91,9 +97,14 @@ def machine() -> dict:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover
         cores = os.cpu_count()
-    return {"platform": platform.platform(), "cpu": cpu, "cores": cores,
-            "python": platform.python_version(), "numpy": numpy.__version__,
-            "numba": numba.__version__}
+    return {
+        "platform": platform.platform(),
+        "cpu": cpu,
+        "cores": cores,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "numba": numba.__version__,
+    }
 
 
 def _diff(old: dict, new: dict, prefix: str = "") -> list[str]:
@@ -122,7 +133,9 @@ def open_folder(p: Plan, *, executor: str = "") -> dict:
         try:
             old = json.loads(path.read_text())
         except (OSError, json.JSONDecodeError) as exc:
-            raise OptionError(f"{path}: unreadable manifest ({exc}); use a new --out folder")
+            raise OptionError(
+                f"{path}: unreadable manifest ({exc}); use a new --out folder"
+            ) from None
         if old.get("settings") != p.settings():
             diffs = _diff(old.get("settings", {}), p.settings())
             raise OptionError(
@@ -132,12 +145,19 @@ def open_folder(p: Plan, *, executor: str = "") -> dict:
             )
         manifest = old
     elif (out / RUNS).exists():
-        raise OptionError(f"--out {out}: has a runs/ folder but no {MANIFEST}; refusing to "
-                          f"mix unknown results: use another --out folder")
+        raise OptionError(
+            f"--out {out}: has a runs/ folder but no {MANIFEST}; refusing to "
+            f"mix unknown results: use another --out folder"
+        )
     else:
-        manifest = {"format": 1, "command": "anmrehab reproduce world", "settings": p.settings(),
-                    "settings_digest": p.settings_digest(), "started": now,
-                    "invocations": []}
+        manifest = {
+            "format": 1,
+            "command": "anmrehab reproduce world",
+            "settings": p.settings(),
+            "settings_digest": p.settings_digest(),
+            "started": now,
+            "invocations": [],
+        }
     manifest["status"] = "running"
     manifest["runs_total"] = len(p.specs)
     manifest["cycles_total"] = p.cycles
@@ -176,16 +196,16 @@ def results(p: Plan, records: dict) -> list:
     return [mod.tables(records, p.scale, p.seeds) for mod in EXPERIMENTS]
 
 
-def finish(p: Plan, manifest: dict, records: dict, *, wall_time_s: float,
-           executed: int) -> dict:
+def finish(p: Plan, manifest: dict, records: dict, *, wall_time_s: float, executed: int) -> dict:
     """Complete the manifest: status, this invocation's wall time, the runs' compute time."""
     now = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     inv = manifest["invocations"][-1]
     inv.update({"finished": now, "wall_time_s": round(wall_time_s, 2), "runs_executed": executed})
     manifest["status"] = "done"
     manifest["finished"] = now
-    manifest["wall_time_s"] = round(sum(i.get("wall_time_s", 0.0)
-                                        for i in manifest["invocations"]), 2)
+    manifest["wall_time_s"] = round(
+        sum(i.get("wall_time_s", 0.0) for i in manifest["invocations"]), 2
+    )
     manifest["run_time_s"] = round(sum(r.get("elapsed_s", 0.0) for r in records.values()), 2)
     atomic_write_json(p.out / MANIFEST, manifest)
     return manifest
@@ -199,6 +219,7 @@ def reproduce_world(scale: str, seeds: int, out: str | Path, executor, progress=
     before = sum(p.store.path(s).is_file() for s in p.specs)
     records = run(p, executor, progress)
     res = results(p, records)
-    manifest = finish(p, manifest, records, wall_time_s=time.perf_counter() - t0,
-                      executed=len(p.specs) - before)
+    manifest = finish(
+        p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
+    )
     return p, records, res, manifest

@@ -14,8 +14,9 @@ is salted per process and is never used. A stage that starts ``after`` another c
 stage's whole end state (genomes, spike cache, masks, elite and the generator's state), which
 is exactly what a checkpoint holds, and switches task (SPEC §1.4, "Switching task").
 
-:class:`RunStore` keeps one JSON file per finished run, ``DIR/runs/<experiment>/<key>.s<seed>.json``,
-written atomically, so an interrupted reproduction resumes where it stopped.
+:class:`RunStore` keeps one JSON file per finished run,
+``DIR/runs/<experiment>/<key>.s<seed>.json``, written atomically, so an interrupted
+reproduction resumes where it stopped.
 """
 
 from __future__ import annotations
@@ -78,8 +79,14 @@ class Stage:
     label: str = ""
 
     def to_dict(self) -> dict:
-        return {"input": self.input, "target": self.target, "cycles": self.cycles,
-                "after": self.after, "snapshots": list(self.snapshots), "label": self.label}
+        return {
+            "input": self.input,
+            "target": self.target,
+            "cycles": self.cycles,
+            "after": self.after,
+            "snapshots": list(self.snapshots),
+            "label": self.label,
+        }
 
 
 @dataclass(frozen=True)
@@ -98,14 +105,20 @@ class RunSpec:
             raise OptionError(f"run {self.experiment}/{self.key}: no stages")
         for i, st in enumerate(self.stages):
             if (i == 0) != (st.after is None):
-                raise OptionError(f"run {self.experiment}/{self.key}: stage {i}: only the first "
-                                  f"stage starts from scratch (after=None)")
+                raise OptionError(
+                    f"run {self.experiment}/{self.key}: stage {i}: only the first "
+                    f"stage starts from scratch (after=None)"
+                )
             if st.after is not None and not 0 <= st.after < i:
-                raise OptionError(f"run {self.experiment}/{self.key}: stage {i} starts after "
-                                  f"stage {st.after}, which is not an earlier stage")
+                raise OptionError(
+                    f"run {self.experiment}/{self.key}: stage {i} starts after "
+                    f"stage {st.after}, which is not an earlier stage"
+                )
             if st.cycles < 1 or any(not 1 <= s <= st.cycles for s in st.snapshots):
-                raise OptionError(f"run {self.experiment}/{self.key}: stage {i}: cycles must be "
-                                  f"≥ 1 and snapshots within 1..cycles")
+                raise OptionError(
+                    f"run {self.experiment}/{self.key}: stage {i}: cycles must be "
+                    f"≥ 1 and snapshots within 1..cycles"
+                )
         if isinstance(self.seed, bool) or int(self.seed) < 0:
             raise OptionError(f"seed must be a non-negative integer, got {self.seed!r}")
 
@@ -123,10 +136,15 @@ class RunSpec:
         return sum(st.cycles for st in self.stages)
 
     def to_dict(self) -> dict:
-        return {"experiment": self.experiment, "key": self.key, "seed": int(self.seed),
-                "stream": self.rng_stream,
-                "stages": [st.to_dict() for st in self.stages],
-                "params": self.params.to_dict(), "params_digest": self.params.digest()}
+        return {
+            "experiment": self.experiment,
+            "key": self.key,
+            "seed": int(self.seed),
+            "stream": self.rng_stream,
+            "stages": [st.to_dict() for st in self.stages],
+            "params": self.params.to_dict(),
+            "params_digest": self.params.digest(),
+        }
 
     def digest(self) -> str:
         blob = json.dumps(self.to_dict(), sort_keys=True).encode()
@@ -157,7 +175,7 @@ def decode_history(points: Sequence[Sequence], n: int) -> np.ndarray:
     h = np.empty(n)
     for k, (i, v) in enumerate(points):
         end = points[k + 1][0] if k + 1 < len(points) else n
-        h[int(i):int(end)] = v
+        h[int(i) : int(end)] = v
     return h
 
 
@@ -173,12 +191,18 @@ def _run_stage(anm: ANM, stage: Stage, task) -> dict:
         done = point
         if point in stage.snapshots:
             out = anm.best_output()
-            snaps[str(point)] = {"dtw": float(st.elite_fitness),
-                                 "r2": float(r2_score(task.target, out)),
-                                 "output": np.round(out, 6).tolist()}
+            snaps[str(point)] = {
+                "dtw": float(st.elite_fitness),
+                "r2": float(r2_score(task.target, out)),
+                "output": np.round(out, 6).tolist(),
+            }
     hist = st.history_fitness[start:]
-    return {"history": encode_history(hist), "first": float(hist[0]), "final": float(hist[-1]),
-            "snapshots": snaps}
+    return {
+        "history": encode_history(hist),
+        "first": float(hist[0]),
+        "final": float(hist[-1]),
+        "snapshots": snaps,
+    }
 
 
 def execute(spec: RunSpec) -> dict:
@@ -205,15 +229,30 @@ def execute(spec: RunSpec) -> dict:
             carry = float(anm.state.carry_over[-1][1])
         cycle0 = anm.state.cycle
         rec = _run_stage(anm, stage, task)
-        rec.update({"label": stage.label, "input": stage.input, "target": stage.target,
-                    "cycles": stage.cycles, "after": stage.after, "start_cycle": cycle0,
-                    "carry_over": carry, "best_constant": float(task.best_constant_dtw())})
+        rec.update(
+            {
+                "label": stage.label,
+                "input": stage.input,
+                "target": stage.target,
+                "cycles": stage.cycles,
+                "after": stage.after,
+                "start_cycle": cycle0,
+                "carry_over": carry,
+                "best_constant": float(task.best_constant_dtw()),
+            }
+        )
         stages.append(rec)
         if i in needed:
             ends[i] = anm.state
-    return {"format": RECORD_FORMAT, "name": spec.name, "spec": spec.to_dict(),
-            "spec_digest": spec.digest(), "version": __version__, "stages": stages,
-            "elapsed_s": round(time.perf_counter() - t0, 3)}
+    return {
+        "format": RECORD_FORMAT,
+        "name": spec.name,
+        "spec": spec.to_dict(),
+        "spec_digest": spec.digest(),
+        "version": __version__,
+        "stages": stages,
+        "elapsed_s": round(time.perf_counter() - t0, 3),
+    }
 
 
 # ---------------------------------------------------------------------- the store
@@ -239,8 +278,11 @@ class RunStore:
             rec = json.loads(p.read_text())
         except (OSError, json.JSONDecodeError):
             return None  # unreadable: run it again (records are written atomically)
-        if rec.get("format") != RECORD_FORMAT or rec.get("spec_digest") != spec.digest() \
-                or rec.get("version") != __version__:
+        if (
+            rec.get("format") != RECORD_FORMAT
+            or rec.get("spec_digest") != spec.digest()
+            or rec.get("version") != __version__
+        ):
             raise OptionError(
                 f"{p}: this finished run was made with other settings or another anmrehab "
                 f"version ({rec.get('version')}); use a new --out folder or delete the old one"
@@ -251,9 +293,12 @@ class RunStore:
         return atomic_write_json(self.path(spec), record, indent=None)
 
 
-def run_specs(specs: Iterable[RunSpec], executor, store: RunStore | None = None,
-              progress: Callable[[int, int, RunSpec | None], None] | None = None
-              ) -> dict[str, dict]:
+def run_specs(
+    specs: Iterable[RunSpec],
+    executor,
+    store: RunStore | None = None,
+    progress: Callable[[int, int, RunSpec | None], None] | None = None,
+) -> dict[str, dict]:
     """Execute every spec not already in ``store``; return ``{spec.name: record}``.
 
     Runs go to ``executor`` (see :mod:`anmrehab.parallel`), longest first. Each finished run is

@@ -56,8 +56,10 @@ class Scale:
         if self.report_cycle > self.perpetual_cycles:
             raise OptionError(f"scale {self.name}: report_cycle > perpetual_cycles")
         if self.transfer_source_cycles + self.transfer_cycles > self.perpetual_cycles:
-            raise OptionError(f"scale {self.name}: the from-scratch baseline of Table 8 needs "
-                              "perpetual_cycles ≥ transfer_source_cycles + transfer_cycles")
+            raise OptionError(
+                f"scale {self.name}: the from-scratch baseline of Table 8 needs "
+                "perpetual_cycles ≥ transfer_source_cycles + transfer_cycles"
+            )
 
     def params(self) -> ANMParams:
         """The ANM parameters: the code's current defaults with this scale's overrides."""
@@ -78,27 +80,45 @@ SCALES: dict[str, Scale] = {
         name="smoke",
         description="seconds, for tests: a reduced ANM (4 subnets of 8 neurons) for a few "
         "cycles on 7 of the 15 movements",
-        perpetual_cycles=24, report_cycle=8, adaptive_cycles=6,
-        transfer_source_cycles=8, transfer_cycles=8, cross_source_cycles=8,
-        combos=("shrug+swing+side-lift+up-lift", "shrug+swing+up-lift", "shrug+side-lift+up-lift",
-                "shrug+up-lift", "side-lift+up-lift", "shrug", "up-lift"),
-        overrides=(("n_subnets", 4), ("neurons_per_subnet", 8), ("n_high_level", 4),
-                   ("block", 4)),
+        perpetual_cycles=24,
+        report_cycle=8,
+        adaptive_cycles=6,
+        transfer_source_cycles=8,
+        transfer_cycles=8,
+        cross_source_cycles=8,
+        combos=(
+            "shrug+swing+side-lift+up-lift",
+            "shrug+swing+up-lift",
+            "shrug+side-lift+up-lift",
+            "shrug+up-lift",
+            "side-lift+up-lift",
+            "shrug",
+            "up-lift",
+        ),
+        overrides=(("n_subnets", 4), ("neurons_per_subnet", 8), ("n_high_level", 4), ("block", 4)),
         default_seeds=2,
     ),
     "quick": Scale(
         name="quick",
         description="a few minutes on 2 cores: every table, at a quarter of the paper's "
         "cycle counts",
-        perpetual_cycles=500, report_cycle=150, adaptive_cycles=150,
-        transfer_source_cycles=200, transfer_cycles=200, cross_source_cycles=200,
+        perpetual_cycles=500,
+        report_cycle=150,
+        adaptive_cycles=150,
+        transfer_source_cycles=200,
+        transfer_cycles=200,
+        cross_source_cycles=200,
     ),
     "paper": Scale(
         name="paper",
         description="the paper's cycle counts (600 and 2,000 for Table 3, 800 for Table 8); "
         "600 per adaptive stage and 800 of source training where the paper is silent",
-        perpetual_cycles=2000, report_cycle=600, adaptive_cycles=600,
-        transfer_source_cycles=800, transfer_cycles=800, cross_source_cycles=800,
+        perpetual_cycles=2000,
+        report_cycle=600,
+        adaptive_cycles=600,
+        transfer_source_cycles=800,
+        transfer_cycles=800,
+        cross_source_cycles=800,
     ),
 }
 
@@ -110,5 +130,6 @@ def get_scale(name: str) -> Scale:
     except KeyError:
         close = difflib.get_close_matches(str(name), list(SCALES), n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise OptionError(f"--scale {name!r}: unknown scale{hint} (choose from "
-                          f"{', '.join(SCALES)})") from None
+        raise OptionError(
+            f"--scale {name!r}: unknown scale{hint} (choose from {', '.join(SCALES)})"
+        ) from None

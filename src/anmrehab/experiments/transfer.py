@@ -20,7 +20,6 @@ the Table 3 run of the 4-DOF movement, so it is that run's first cycles, bit for
 
 from __future__ import annotations
 
-import numpy as np
 import pandas as pd
 
 from anmrehab.experiments import perpetual, world
@@ -43,8 +42,31 @@ __all__ = ["EXPERIMENT", "SOURCE", "specs", "tables"]
 
 EXPERIMENT = "transfer"
 SOURCE = world.ALL4
-MEASURES = ["without_1", "carry_over", "with_1", "rate_1", "without_n", "with_n", "rate_n",
-            "scratch_total", "rate_total", "with_n_over_constant"]
+MEASURES = [
+    "without_1",
+    "carry_over",
+    "with_1",
+    "rate_1",
+    "without_n",
+    "with_n",
+    "rate_n",
+    "scratch_total",
+    "rate_total",
+    "with_n_over_constant",
+]
+
+DISCUSSION = [
+    "The paper's 'without TL' columns are its Table 3 runs: its 'without TL at cycle 800' "
+    "equals Table 3's 'at cycle 600', row by row. We read our Table 3 runs at cycles 1 and 800.",
+    "The paper does not name the source. Table 8 lists every movement but the 4-DOF one, so we "
+    "transfer from it, after 800 cycles at paper scale (our choice).",
+    "The input is the same before and after the switch, so the transferred elite keeps "
+    "producing the source's output. Its carry-over and cycle-1 DTWs track the distance between "
+    "the two targets. Targets close to the 4-DOF movement start lower; in the paper these are "
+    "the targets with up-lift.",
+    "At cycle 800 the fair baseline is a from-scratch run with as many cycles in total "
+    "(source + target); see that column and the win counts.",
+]
 
 
 def targets(scale: Scale) -> list[str]:
@@ -54,10 +76,20 @@ def targets(scale: Scale) -> list[str]:
 def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
     params = scale.params()
     stages = [Stage(world.RANDOM, SOURCE, scale.transfer_source_cycles, label=SOURCE)]
-    stages += [Stage(world.RANDOM, c, scale.transfer_cycles, after=0, label=c)
-               for c in targets(scale)]
-    return [RunSpec(EXPERIMENT, f"from-{SOURCE}", s, tuple(stages), params,
-                    stream=f"{perpetual.EXPERIMENT}/{SOURCE}") for s in seeds]
+    stages += [
+        Stage(world.RANDOM, c, scale.transfer_cycles, after=0, label=c) for c in targets(scale)
+    ]
+    return [
+        RunSpec(
+            EXPERIMENT,
+            f"from-{SOURCE}",
+            s,
+            tuple(stages),
+            params,
+            stream=f"{perpetual.EXPERIMENT}/{SOURCE}",
+        )
+        for s in seeds
+    ]
 
 
 def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
@@ -73,16 +105,27 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
             w1 = perpetual.at(records, c, s, 1)
             wn = perpetual.at(records, c, s, n)
             wt = perpetual.at(records, c, s, total)
-            rows.append({
-                "target": c, "seed": s, "source_final": src["final"],
-                "best_constant": st["best_constant"],
-                "without_1": w1, "carry_over": st["carry_over"], "with_1": st["first"],
-                "rate_1": rate(w1, st["first"]), "without_n": wn, "with_n": st["final"],
-                "rate_n": rate(wn, st["final"]), "scratch_total": wt,
-                "rate_total": rate(wt, st["final"]),
-                "wins_1": bool(st["first"] < w1), "wins_n": bool(st["final"] < wn),
-                "wins_total": bool(st["final"] < wt),
-                "with_n_over_constant": st["final"] / st["best_constant"]})
+            rows.append(
+                {
+                    "target": c,
+                    "seed": s,
+                    "source_final": src["final"],
+                    "best_constant": st["best_constant"],
+                    "without_1": w1,
+                    "carry_over": st["carry_over"],
+                    "with_1": st["first"],
+                    "rate_1": rate(w1, st["first"]),
+                    "without_n": wn,
+                    "with_n": st["final"],
+                    "rate_n": rate(wn, st["final"]),
+                    "scratch_total": wt,
+                    "rate_total": rate(wt, st["final"]),
+                    "wins_1": bool(st["first"] < w1),
+                    "wins_n": bool(st["final"] < wn),
+                    "wins_total": bool(st["final"] < wt),
+                    "with_n_over_constant": st["final"] / st["best_constant"],
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -91,14 +134,16 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
     total = src_n + n
     ps = per_seed(records, scale, seeds)
     if ps.empty:
-        ps = pd.DataFrame(columns=["target", "seed", *MEASURES, "best_constant", "wins_1",
-                                   "wins_n", "wins_total"])
+        ps = pd.DataFrame(
+            columns=["target", "seed", *MEASURES, "best_constant", "wins_1", "wins_n", "wins_total"]
+        )
     summ = summarise(ps, ["target"], MEASURES)
     if not summ.empty:
         g = ps.groupby("target", sort=False)
         summ["best_constant"] = g["best_constant"].first().values
-        summ["target_distance"] = [dtw(world.points(SOURCE), world.points(c))
-                                   for c in summ["target"]]
+        summ["target_distance"] = [
+            dtw(world.points(SOURCE), world.points(c)) for c in summ["target"]
+        ]
         for w in ("wins_1", "wins_n", "wins_total"):
             summ[w] = [f"{int(v.sum())}/{len(v)}" for _, v in g[w]]
     summ = summ.merge(paper_frame("8"), on="target", how="left")
@@ -108,12 +153,22 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
         Column("carry-over DTW", "carry_over"),
         Column("with TL, cycle 1", "with_1", "paper_with_tl_1"),
         Column("rate at cycle 1, %", "rate_1", "paper_improvement_rate_1_pct", fmt=".1f"),
-        Column(f"without TL, cycle {n}", "without_n", "paper_without_tl_800",
-               paper_header="without TL, cycle 800"),
-        Column(f"with TL, cycle {n}", "with_n", "paper_with_tl_800",
-               paper_header="with TL, cycle 800"),
-        Column(f"rate at cycle {n}, %", "rate_n", "paper_improvement_rate_800_pct", fmt=".1f",
-               paper_header="rate at cycle 800, %"),
+        Column(
+            f"without TL, cycle {n}",
+            "without_n",
+            "paper_without_tl_800",
+            paper_header="without TL, cycle 800",
+        ),
+        Column(
+            f"with TL, cycle {n}", "with_n", "paper_with_tl_800", paper_header="with TL, cycle 800"
+        ),
+        Column(
+            f"rate at cycle {n}, %",
+            "rate_n",
+            "paper_improvement_rate_800_pct",
+            fmt=".1f",
+            paper_header="rate at cycle 800, %",
+        ),
         Column(f"from scratch, cycle {total}", "scratch_total"),
         Column(f"rate against {total} from scratch, %", "rate_total", fmt=".1f"),
         Column("best-constant DTW", "best_constant", spread=False),
@@ -123,8 +178,15 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
         Column(f"TL wins against {total} from scratch", "wins_total", spread=False, fmt=""),
     ]
     t8 = Table(
-        "table8", f"Table 8: with against without transfer learning (source: the 4-DOF "
-        f"movement after {src_n} cycles)", ["movement"], ["target"], summ, ps, cols, ("8",),
+        "table8",
+        f"Table 8: with against without transfer learning (source: the 4-DOF "
+        f"movement after {src_n} cycles)",
+        ["movement"],
+        ["target"],
+        summ,
+        ps,
+        cols,
+        ("8",),
         notes=[
             "Ours: median [q25–q75] across seeds; rates are per seed, (without − with) / "
             "without × 100 (Eq. 4), then the median.",
@@ -136,14 +198,19 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
             f"From scratch, cycle {total}: a run with as many cycles as source and target "
             "together; 'TL wins' counts the seeds where the transferred run is lower.",
         ],
-        findings=_findings(summ, ps, n, total))
+        findings=_findings(summ, ps, n, total),
+    )
     return ExperimentResult(
-        name=EXPERIMENT, title="Transfer learning (Table 8)",
+        discussion=DISCUSSION,
+        name=EXPERIMENT,
+        title="Transfer learning (Table 8)",
         description=(
             f"The 4-DOF movement is learned for {src_n} cycles; its state then starts each of "
             f"the other {len(summ)} movements, which learn {n} cycles. The same input (the "
-            f"seed's random movement) throughout; {len(seeds)} seeds."),
-        tables=[t8], figures=[_curves(records, scale, seeds, summ), _bars(summ, n, total)],
+            f"seed's random movement) throughout; {len(seeds)} seeds."
+        ),
+        tables=[t8],
+        figures=[_curves(records, scale, seeds, summ), _bars(summ, n, total)],
     )
 
 
@@ -163,8 +230,10 @@ def _findings(summ: pd.DataFrame, ps: pd.DataFrame, n: int, total: int) -> list[
     if len(summ) >= 3:
         rho = summ[["carry_over", "target_distance"]].rank().corr().iloc[0, 1]
         rho_p = summ[["with_1", "paper_with_tl_1"]].dropna().rank().corr().iloc[0, 1]
-        out.append(f"Rank correlation of the carry-over DTW with DTW(source, target): "
-                   f"{rho:.2f}; of our with-TL cycle-1 DTW with the paper's: {rho_p:.2f}.")
+        out.append(
+            f"Rank correlation of the carry-over DTW with DTW(source, target): "
+            f"{rho:.2f}; of our with-TL cycle-1 DTW with the paper's: {rho_p:.2f}."
+        )
     return out
 
 
@@ -182,28 +251,48 @@ def _curves(records, scale: Scale, seeds, summ) -> CurveFigure:
             with_h.append(history(st))
             without_h.append(history(prec["stages"][0])[:total])
         if with_h:
-            panels.append(Panel(world.label(c), [
-                band(with_h, "with TL (from the 4-DOF state)", color="#d62728"),
-                band(without_h, "without TL (from scratch)", color="#1f77b4")],
-                hlines=[(bc, "best-constant DTW")], vlines=[(n, f"cycle {n}")]))
-    return CurveFigure("table8_curves", "Table 8: learning curves with and without transfer "
-                       "(median and IQR over seeds)", panels, ncols=5,
-                       caption=f"Red: from the source's state; blue: from scratch, shown to "
-                       f"cycle {total} (= source + target cycles).")
+            panels.append(
+                Panel(
+                    world.label(c),
+                    [
+                        band(with_h, "with TL (from the 4-DOF state)", color="#d62728"),
+                        band(without_h, "without TL (from scratch)", color="#1f77b4"),
+                    ],
+                    hlines=[(bc, "best-constant DTW")],
+                    vlines=[(n, f"cycle {n}")],
+                )
+            )
+    return CurveFigure(
+        "table8_curves",
+        "Table 8: learning curves with and without transfer (median and IQR over seeds)",
+        panels,
+        ncols=5,
+        caption=f"Red: from the source's state; blue: from scratch, shown to "
+        f"cycle {total} (= source + target cycles).",
+        ylabel="best DTW (m)",
+    )
 
 
 def _bars(summ, n: int, total: int) -> BarFigure:
     def s(col, label, color):
-        return BarSeries(label, summ[col].to_numpy(float), summ[f"{col}_q25"].to_numpy(float),
-                         summ[f"{col}_q75"].to_numpy(float), color=color)
+        return BarSeries(
+            label,
+            summ[col].to_numpy(float),
+            summ[f"{col}_q25"].to_numpy(float),
+            summ[f"{col}_q75"].to_numpy(float),
+            color=color,
+        )
 
     return BarFigure(
-        "table8_bars", f"Table 8: DTW at cycle {n}, with and without transfer",
+        "table8_bars",
+        f"Table 8: DTW at cycle {n}, with and without transfer",
         [world.label(c) for c in summ["target"]],
-        [s("without_n", f"without TL, cycle {n}", "#1f77b4"),
-         s("with_n", f"with TL, cycle {n}", "#d62728"),
-         s("scratch_total", f"from scratch, cycle {total}", "#7f7f7f")],
+        [
+            s("without_n", f"without TL, cycle {n}", "#1f77b4"),
+            s("with_n", f"with TL, cycle {n}", "#d62728"),
+            s("scratch_total", f"from scratch, cycle {total}", "#7f7f7f"),
+        ],
         ylabel="best DTW (m)",
         markers=[(summ["best_constant"].to_numpy(float), "best-constant DTW")],
-        caption="Median with IQR whiskers; black ticks: the best-constant DTW of the target.")
-
+        caption="Median with IQR whiskers; black ticks: the best-constant DTW of the target.",
+    )

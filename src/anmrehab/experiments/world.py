@@ -16,7 +16,6 @@ from functools import lru_cache
 import numpy as np
 
 from anmrehab.arm import movements
-from anmrehab.errors import OptionError
 from anmrehab.tasks import ArmTask
 
 __all__ = [
@@ -87,16 +86,14 @@ def points(name: str, *, seed: int = 0) -> np.ndarray:
     """The (50, 3) fingertip trajectory of movement ``name`` (read-only)."""
     if name == RANDOM:
         return _random(int(seed))
-    try:
-        canon = movements.combination_name(movements.parse_combo(name))
-    except OptionError:
-        raise
-    return _preset(canon)
+    return _preset(movements.combination_name(movements.parse_combo(name)))
 
 
 def task(input_name: str, target_name: str, *, seed: int = 0) -> ArmTask:
     """The arm task: learn motor angles that take the fingertip along ``target_name``'s path
     when ``input_name``'s path is the input."""
-    return ArmTask(np.array(points(input_name, seed=seed)),
-                   np.array(points(target_name, seed=seed)),
-                   name=f"{input_name}->{target_name}")
+    return ArmTask(
+        np.array(points(input_name, seed=seed)),
+        np.array(points(target_name, seed=seed)),
+        name=f"{input_name}->{target_name}",
+    )

@@ -34,8 +34,18 @@ __all__ = [
     "draw",
 ]
 
-_COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf",
-           "#7f7f7f", "#bcbd22", "#e377c2"]
+_COLORS = [
+    "#1f77b4",
+    "#d62728",
+    "#2ca02c",
+    "#9467bd",
+    "#ff7f0e",
+    "#8c564b",
+    "#17becf",
+    "#7f7f7f",
+    "#bcbd22",
+    "#e377c2",
+]
 
 
 @dataclass
@@ -139,8 +149,9 @@ def _curves(spec: CurveFigure, plt):
     ncols = max(1, min(spec.ncols, n))
     nrows = math.ceil(n / ncols)
     w, h = spec.panel_size
-    fig, axes = plt.subplots(nrows, ncols, figsize=(w * ncols, h * nrows + 0.7),
-                             squeeze=False, sharey=spec.sharey)
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(w * ncols, h * nrows + 0.7), squeeze=False, sharey=spec.sharey
+    )
     legend = {}
     for k, ax in enumerate(axes.flat):
         if k >= n:
@@ -170,9 +181,15 @@ def _curves(spec: CurveFigure, plt):
             ax.set_xlabel(spec.xlabel, fontsize=8)
     fig.suptitle(spec.title, fontsize=11)
     if legend:
-        fig.legend(list(legend.values()), list(legend.keys()), loc="lower center",
-                   ncol=min(4, len(legend)), fontsize=8, frameon=False,
-                   bbox_to_anchor=(0.5, -0.01))
+        fig.legend(
+            list(legend.values()),
+            list(legend.keys()),
+            loc="lower center",
+            ncol=min(4, len(legend)),
+            fontsize=8,
+            frameon=False,
+            bbox_to_anchor=(0.5, -0.01),
+        )
     fig.tight_layout(rect=(0, 0.05, 1, 0.97))
     return fig
 
@@ -189,11 +206,18 @@ def _bars(spec: BarFigure, plt):
         med = np.asarray(ser.median, float)
         err = np.vstack([med - np.asarray(ser.q25, float), np.asarray(ser.q75, float) - med])
         ax.bar(pos, med, width * 0.92, color=color, label=ser.label, alpha=0.85)
-        ax.errorbar(pos, med, yerr=np.clip(err, 0, None), fmt="none", ecolor="k", lw=0.8,
-                    capsize=2)
+        ax.errorbar(pos, med, yerr=np.clip(err, 0, None), fmt="none", ecolor="k", lw=0.8, capsize=2)
     for j, (ys, lab) in enumerate(spec.markers):
-        ax.scatter(x, ys, marker="_", s=300, color="k", zorder=5, label=lab,
-                   linewidths=1.6 if j == 0 else 1.0)
+        ax.scatter(
+            x,
+            ys,
+            marker="_",
+            s=300,
+            color="k",
+            zorder=5,
+            label=lab,
+            linewidths=1.6 if j == 0 else 1.0,
+        )
     ax.set_xticks(x)
     ax.set_xticklabels(spec.groups, rotation=35, ha="right", fontsize=8)
     ax.set_ylabel(spec.ylabel)
@@ -209,18 +233,27 @@ def _heatmaps(spec: HeatmapFigure, plt):
     k = len(spec.grids)
     ncell = max(len(gr.cols) for gr in spec.grids)
     nrow = max(len(gr.rows) for gr in spec.grids)
-    fig, axes = plt.subplots(1, k, figsize=(k * (1.0 * ncell + 2.6), 0.62 * nrow + 2.4),
-                             squeeze=False)
+    w, h = 0.95 * ncell + 2.8, 0.55 * nrow + 2.2
+    if k * ncell > 12:  # wide grids: one above the other
+        fig, axes = plt.subplots(k, 1, figsize=(w, k * h), squeeze=False)
+    else:
+        fig, axes = plt.subplots(1, k, figsize=(k * w, h), squeeze=False)
     for ax, gr in zip(axes.flat, spec.grids):
         v = np.asarray(gr.values, float)
         finite = v[np.isfinite(v)]
         vmax = float(finite.max()) if finite.size else 1.0
-        im = ax.imshow(np.ma.masked_invalid(v), cmap="viridis_r", vmin=0, vmax=vmax,
-                       aspect="auto")
+        im = ax.imshow(np.ma.masked_invalid(v), cmap="viridis_r", vmin=0, vmax=vmax, aspect="auto")
         for (i, j), val in np.ndenumerate(v):
             if np.isfinite(val):
-                ax.text(j, i, f"{val:{gr.fmt}}", ha="center", va="center", fontsize=7.5,
-                        color="white" if val > 0.55 * vmax else "black")
+                ax.text(
+                    j,
+                    i,
+                    f"{val:{gr.fmt}}",
+                    ha="center",
+                    va="center",
+                    fontsize=7.5,
+                    color="white" if val > 0.55 * vmax else "black",
+                )
         ax.set_xticks(range(len(gr.cols)))
         ax.set_xticklabels(gr.cols, rotation=40, ha="right", fontsize=7.5)
         ax.set_yticks(range(len(gr.rows)))
@@ -262,8 +295,12 @@ def _scatter(spec: ScatterFigure, plt):
 def draw(spec, path: str | Path) -> Path:
     """Draw a figure spec to a PNG at ``path`` (atomically); return the path."""
     plt = _plt()
-    kinds = {CurveFigure: _curves, BarFigure: _bars, HeatmapFigure: _heatmaps,
-             ScatterFigure: _scatter}
+    kinds = {
+        CurveFigure: _curves,
+        BarFigure: _bars,
+        HeatmapFigure: _heatmaps,
+        ScatterFigure: _scatter,
+    }
     try:
         make = kinds[type(spec)]
     except KeyError:

@@ -44,7 +44,8 @@ def table_html(table) -> str:
     nkeys = len(table.keys)
     head = "".join(
         f'<th class="{"paper" if h.endswith("(paper)") else ""}">{html.escape(h)}</th>'
-        for h in df.columns)
+        for h in df.columns
+    )
     rows = []
     for _, r in df.iterrows():
         cells = []
@@ -55,23 +56,31 @@ def table_html(table) -> str:
             cells.append(f'<td class="{" ".join(cls)}">{html.escape(str(v))}</td>')
         rows.append("<tr>" + "".join(cells) + "</tr>")
     body = "\n".join(rows)
-    return f'<div class="scroll"><table><thead><tr>{head}</tr></thead>\n<tbody>{body}</tbody></table></div>'
+    return (
+        f'<div class="scroll"><table><thead><tr>{head}</tr></thead>\n'
+        f"<tbody>{body}</tbody></table></div>"
+    )
 
 
 def render_html(sections, manifest: dict, *, title: str) -> str:
     """The whole report as an HTML page."""
     from anmrehab.report.markdown import READING, header_lines
 
-    parts = [f"<!doctype html><html lang='en'><head><meta charset='utf-8'>"
-             f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>",
-             f"<h1>{html.escape(title)}</h1>", "<ul>"]
+    parts = [
+        f"<!doctype html><html lang='en'><head><meta charset='utf-8'>"
+        f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>",
+        f"<h1>{html.escape(title)}</h1>",
+        "<ul>",
+    ]
     parts += [f"<li>{inline(x[2:])}</li>" for x in header_lines(manifest)]
     parts += ["</ul>", "<h2>How to read the tables</h2>", "<ul>"]
     parts += [f"<li>{inline(x)}</li>" for x in READING]
     parts.append("</ul>")
     for sec in sections:
-        parts += [f"<h2 id='{html.escape(sec.name)}'>{inline(sec.title)}</h2>",
-                  f"<p>{inline(sec.description)}</p>"]
+        parts += [
+            f"<h2 id='{html.escape(sec.name)}'>{inline(sec.title)}</h2>",
+            f"<p>{inline(sec.description)}</p>",
+        ]
         for t in sec.tables:
             parts += [f"<h3 id='{t.id}'>{inline(t.title)}</h3>", table_html(t)]
             if t.notes:
@@ -82,8 +91,10 @@ def render_html(sections, manifest: dict, *, title: str) -> str:
                 parts += [f"<li>{inline(f)}</li>" for f in t.findings] + ["</ul>"]
         for f in sec.figures:
             cap = f"<figcaption>{inline(f.caption)}</figcaption>" if f.caption else ""
-            parts.append(f"<figure><img src='{html.escape(f.id)}.png' "
-                         f"alt='{html.escape(f.title)}'>{cap}</figure>")
+            parts.append(
+                f"<figure><img src='{html.escape(f.id)}.png' "
+                f"alt='{html.escape(f.title)}'>{cap}</figure>"
+            )
         if sec.discussion:
             parts += ["<h3>What differs and why</h3><ul>"]
             parts += [f"<li>{inline(d)}</li>" for d in sec.discussion] + ["</ul>"]

@@ -9,7 +9,7 @@ and the run folder's manifest. Per table, :func:`write_report` writes a CSV (``<
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 from pathlib import Path
 
 from anmrehab.atomic import atomic_write_text
@@ -50,11 +50,15 @@ def header_lines(manifest: dict) -> list[str]:
         f"{sc.get('transfer_cycles')} cycles; cross-task source {sc.get('cross_source_cycles')} "
         f"cycles, read {sc.get('cross_cycles')} cycle after the switch.",
         f"- ANM parameters (digest `{st.get('params_digest', '?')}`): "
-        + ", ".join(f"`{k}={v}`" for k, v in st.get("params", {}).items()) + ".",
+        + ", ".join(f"`{k}={v}`" for k, v in st.get("params", {}).items())
+        + ".",
     ]
     if sc.get("overrides"):
-        lines.append("- Overrides at this scale: "
-                     + ", ".join(f"`{k}={v}`" for k, v in sc["overrides"].items()) + ".")
+        lines.append(
+            "- Overrides at this scale: "
+            + ", ".join(f"`{k}={v}`" for k, v in sc["overrides"].items())
+            + "."
+        )
     return lines
 
 
@@ -92,9 +96,20 @@ def render_markdown(sections, manifest: dict, *, title: str) -> str:
     return "\n".join(out).rstrip() + "\n"
 
 
-def write_report(out: str | Path, sections, manifest: dict, *,
-                 title: str = "Artificial World reproduction: Tables 3–11",
-                 figures: bool = True) -> list[Path]:
+def _without_figures(section):
+    sec = copy.copy(section)
+    sec.figures = []
+    return sec
+
+
+def write_report(
+    out: str | Path,
+    sections,
+    manifest: dict,
+    *,
+    title: str = "Artificial World reproduction: Tables 3–11",
+    figures: bool = True,
+) -> list[Path]:
     """Write every table (CSV, Markdown), figure (PNG), ``report.md`` and ``report.html``.
 
     With ``figures=False`` no PNG is drawn and the reports leave the figures out.
@@ -102,14 +117,18 @@ def write_report(out: str | Path, sections, manifest: dict, *,
     out = Path(out)
     written: list[Path] = []
     if not figures:
-        sections = [dataclasses.replace(sec, figures=[]) for sec in sections]
+        sections = [_without_figures(sec) for sec in sections]
     for sec in sections:
         for t in sec.tables:
             written += write_table(t, out)
         for f in sec.figures:
             written.append(draw(f, out / f"{f.id}.png"))
-    written.append(atomic_write_text(out / "report.md",
-                                     render_markdown(sections, manifest, title=title)))
-    written.append(atomic_write_text(out / "report.html",
-                                     html_report.render_html(sections, manifest, title=title)))
+    written.append(
+        atomic_write_text(out / "report.md", render_markdown(sections, manifest, title=title))
+    )
+    written.append(
+        atomic_write_text(
+            out / "report.html", html_report.render_html(sections, manifest, title=title)
+        )
+    )
     return written

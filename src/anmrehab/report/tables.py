@@ -112,8 +112,11 @@ def to_markdown(table: Table, *, heading: bool = True) -> str:
     if heading:
         out += [f"### {table.title}", ""]
     out.append("| " + " | ".join(_md_escape(h) for h in df.columns) + " |")
-    out.append("|" + "|".join("---" if i < len(table.keys) else "---:"
-                              for i in range(len(df.columns))) + "|")
+    out.append(
+        "|"
+        + "|".join("---" if i < len(table.keys) else "---:" for i in range(len(df.columns)))
+        + "|"
+    )
     for _, r in df.iterrows():
         out.append("| " + " | ".join(_md_escape(v) for v in r) + " |")
     out.append("")

@@ -1,0 +1,61 @@
+"""Rendering tables: ours median [q25–q75] beside the paper's; exact CSV."""
+
+import io
+
+import numpy as np
+import pandas as pd
+
+from anmrehab.report.tables import Column, Table, display_frame, format_cell, to_csv, to_markdown
+
+
+def table():
+    summ = pd.DataFrame(
+        {
+            "name": ["a", "b"],
+            "m": [1.5, 2.0],
+            "m_q25": [1.0, 2.0],
+            "m_q75": [2.25, 2.0],
+            "paper_m": [3.0, np.nan],
+            "ok": [True, False],
+        }
+    )
+    return Table(
+        "t",
+        "Title",
+        ["name"],
+        ["movement"],
+        summ,
+        summ[["name", "m"]],
+        [
+            Column("DTW", "m", "paper_m", paper_header="DTW at 600"),
+            Column("flag", "ok", spread=False, fmt=""),
+        ],
+        notes=["a note"],
+    )
+
+
+def test_display_frame():
+    df = display_frame(table())
+    assert list(df.columns) == ["movement", "DTW", "DTW at 600 (paper)", "flag"]
+    assert df.iloc[0].tolist() == ["a", "1.50 [1.00–2.25]", "3.00", "yes"]
+    assert df.iloc[1].tolist() == ["b", "2.00", "", "no"]  # no spread when q25 = q75 = median
+
+
+def test_format_cell():
+    assert format_cell(-1.234, ".1f") == "−1.2"
+    assert format_cell(float("nan")) == "" and format_cell(None) == ""
+    assert format_cell(float("-inf")) == "−inf"
+    assert format_cell(12.5, ".1f", " %") == "12.5 %"
+
+
+def test_markdown():
+    md = to_markdown(table())
+    assert md.startswith("### Title")
+    assert "| movement | DTW | DTW at 600 (paper) | flag |" in md
+    assert "|---|---:|---:|---:|" in md and "- a note" in md
+
+
+def test_csv_round_trips_floats_exactly():
+    df = pd.DataFrame({"x": [0.1 + 0.2, 1 / 3, 1e-17]})
+    back = pd.read_csv(io.StringIO(to_csv(df)))
+    assert back["x"].tolist() == df["x"].tolist()

@@ -63,7 +63,7 @@ def main() -> None:
     ap.add_argument("--cycles", type=int, default=600)
     ap.add_argument("--out", type=Path, default=None, help="write a Markdown summary here")
     args = ap.parse_args()
-    settings = {"silent='top' (default)": {"silent": "top"}, "silent='rest'": {"silent": "rest"}}
+    settings = {"silent='rest' (default)": {"silent": "rest"}, "silent='top'": {"silent": "top"}}
     lines = [
         f"# Does the ANM learn? up-lift → up-lift, {args.cycles} cycles, seeds 0–{args.seeds - 1}",
         "",

@@ -63,36 +63,53 @@ def main() -> None:
     ap.add_argument("--seeds", default="200:240")
     ap.add_argument("--cycles", type=int, default=600)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument(
+        "--all-movements",
+        action="store_true",
+        help="use all 15 Artificial World movements instead of the 5 default tasks",
+    )
     args = ap.parse_args()
     lo, hi = (int(x) for x in args.seeds.split(":"))
     seeds = range(lo, hi)
     settings = [parse_setting(s) for s in args.settings]
+    tasks = TASKS
+    if args.all_movements:
+        from anmrehab.arm.movements import combinations
+
+        tasks = tuple(combinations())
     results = {}
     with ProcessPoolExecutor(args.workers) as pool:
         for label, setting in zip(args.settings, settings):
-            jobs = [(setting, c, s, args.cycles) for c, s in itertools.product(TASKS, seeds)]
+            jobs = [(setting, c, s, args.cycles) for c, s in itertools.product(tasks, seeds)]
             results[label] = np.array(list(pool.map(one, jobs, chunksize=4)))
-    print(f"seeds {lo}–{hi - 1}, {args.cycles} cycles; median final/best-constant "
-          f"(median improvement rate %)")
+    print(
+        f"seeds {lo}–{hi - 1}, {args.cycles} cycles; median final/best-constant "
+        f"(median improvement rate %)"
+    )
     header = "| task | " + " | ".join(args.settings) + " |"
     print(header)
     print("|---" * (len(args.settings) + 1) + "|")
     n = len(seeds)
-    for k, combo in enumerate(TASKS):
+    for k, combo in enumerate(tasks):
         cells = []
         for label in args.settings:
-            r = results[label][k * n:(k + 1) * n]
+            r = results[label][k * n : (k + 1) * n]
             cells.append(f"{np.median(r[:, 1]):.3f} ({np.median(r[:, 0]):.1f} %)")
         print(f"| {'+'.join(combo)} | " + " | ".join(cells) + " |")
-    cells = [f"{np.median(results[lb][:, 1]):.3f} ({np.median(results[lb][:, 0]):.1f} %)"
-             for lb in args.settings]
+    cells = [
+        f"{np.median(results[lb][:, 1]):.3f} ({np.median(results[lb][:, 0]):.1f} %)"
+        for lb in args.settings
+    ]
     print("| all | " + " | ".join(cells) + " |")
     if len(settings) >= 2:
         from scipy.stats import wilcoxon
 
         a, b = results[args.settings[0]][:, 1], results[args.settings[1]][:, 1]
-        print(f"\n{args.settings[1]} lower than {args.settings[0]} in {(b < a).sum()}/{a.size} "
-              f"paired runs; Wilcoxon signed-rank p = {wilcoxon(a, b).pvalue:.2g}")
+        print(
+            f"\n{args.settings[1]} lower than {args.settings[0]} in {(b < a).sum()}/{a.size} "
+            f"paired runs, higher in {(b > a).sum()}, equal in {(b == a).sum()}; Wilcoxon "
+            f"signed-rank p = {wilcoxon(a, b).pvalue:.2g} (ties dropped)"
+        )
 
 
 if __name__ == "__main__":

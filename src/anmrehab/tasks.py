@@ -103,8 +103,8 @@ class ArmTask(_TargetMixin):
     """Eq. 1 outputs are the angles of motors 1–4; the arm's fingertip path is scored by DTW.
 
     The input is normalised with the arm's fingertip workspace box; each motor's output spans
-    its working range (``output_range="task"``). A silent motor group outputs the top of its
-    range, or its rest angle with ``silent="rest"``.
+    its working range (``output_range="task"``). A silent motor group outputs its rest angle
+    (``silent="rest"``, the default) or the top of its range (``silent="top"``).
     """
 
     input: np.ndarray

@@ -38,7 +38,7 @@ BOUNDS = np.array([[-10.0, 40.0], [-30.0, 120.0]])
 
 
 def test_decode_intervals_merge_and_resample():
-    p = ANMParams(delta_max=24)
+    p = ANMParams(delta_max=24, silent="top")
     # group 0 = neurons 0, 1; group 1 = neurons 2, 3
     raster = _raster([[0, 12], [24], [5], []])
     mask = np.ones(4, bool)

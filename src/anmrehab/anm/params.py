@@ -70,7 +70,7 @@ class ANMParams:
         choices=("task", "paper"),
     )
     silent: str = _p(
-        "top",
+        "rest",
         "default",
         "What a group with < 2 firings outputs: 'top' (the equation at t = 1) or 'rest'.",
         choices=("top", "rest"),

@@ -118,3 +118,13 @@ def test_written_files_get_normal_permissions(tmp_path):
     mask = os.umask(0)
     os.umask(mask)
     assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask
+
+
+def test_comment_lines_are_skipped_and_line_numbers_kept(tmp_path):
+    path = tmp_path / "c.csv"
+    path.write_text("# SYNTHETIC DATA\n# made by a test\nx,y,z\n0,0,0\n# a note\n1,2,3\n")
+    assert read_csv(path).points.tolist() == [[0, 0, 0], [1, 2, 3]]
+    path.write_text("# note\nx,y,z\n0,0,0\n1,oops,3\n")
+    with pytest.raises(TrajectoryError) as err:
+        read_csv(path)
+    assert err.value.line == 4

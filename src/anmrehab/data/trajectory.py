@@ -1,7 +1,7 @@
 """A 3-D trajectory: N points in space, sampled every ``dt`` seconds, with a name.
 
 CSV format: a header line ``x,y,z`` (or ``t,x,y,z``; column order is free), then one point per
-line. With a ``t`` column the times must increase strictly; a non-uniform time column is
+line. Blank lines and comment lines starting with ``#`` are skipped. With a ``t`` column the times must increase strictly; a non-uniform time column is
 resampled linearly onto a uniform grid of the same length (and a warning says so).
 """
 
@@ -142,8 +142,13 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
         raise TrajectoryError(f"cannot be read ({exc.strerror})", path=label) from None
 
     rows = list(csv.reader(io.StringIO(text)))
-    # (line number, cells) for non-blank lines; csv.reader gives one row per physical line here.
-    numbered = [(i + 1, r) for i, r in enumerate(rows) if any(c.strip() for c in r)]
+    # (line number, cells) for non-blank lines that are not comments (``# ...``); csv.reader
+    # gives one row per physical line here.
+    numbered = [
+        (i + 1, r)
+        for i, r in enumerate(rows)
+        if any(c.strip() for c in r) and not r[0].lstrip().startswith("#")
+    ]
     if not numbered:
         raise TrajectoryError(
             "is empty; expected a header 'x,y,z' and at least 2 points", path=label

@@ -298,8 +298,13 @@ def run_specs(
     executor,
     store: RunStore | None = None,
     progress: Callable[[int, int, RunSpec | None], None] | None = None,
+    *,
+    fn: Callable | None = None,
 ) -> dict[str, dict]:
     """Execute every spec not already in ``store``; return ``{spec.name: record}``.
+
+    ``fn(spec) -> record`` runs one spec (default :func:`execute`); it must be a module-level
+    function so process and Dask executors can send it. Specs need ``name`` and ``cycles``.
 
     Runs go to ``executor`` (see :mod:`anmrehab.parallel`), longest first. Each finished run is
     written to ``store`` at once, so an interruption loses only the runs in flight.
@@ -322,7 +327,7 @@ def run_specs(
     if progress is not None:
         progress(len(records), total, None)
     todo.sort(key=lambda s: (-s.cycles, s.name))
-    for spec, rec in executor.map_unordered(execute, todo):
+    for spec, rec in executor.map_unordered(execute if fn is None else fn, todo):
         if store is not None:
             store.save(spec, rec)
         records[spec.name] = rec

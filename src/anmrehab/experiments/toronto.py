@@ -589,28 +589,8 @@ def run_specs(
     """Execute every spec not already in ``store`` through ``executor``, longest first, and
     store each record as it finishes; return ``{spec.name: record}``.
 
-    The same contract as :func:`anmrehab.experiments.runs.run_specs`, for Toronto specs.
+    :func:`anmrehab.experiments.runs.run_specs` with this module's :func:`execute`.
     """
-    specs = list(specs)
-    names = [s.name for s in specs]
-    if len(set(names)) != len(names):
-        dup = sorted({n for n in names if names.count(n) > 1})
-        raise OptionError(f"duplicate run names: {dup[:3]}")
-    records: dict[str, dict] = {}
-    todo = []
-    for s in specs:
-        rec = store.load(s) if store is not None else None
-        if rec is None:
-            todo.append(s)
-        else:
-            records[s.name] = rec
-    if progress is not None:
-        progress(len(records), len(specs), None)
-    todo.sort(key=lambda s: (-s.cycles, s.name))
-    for spec, rec in executor.map_unordered(execute, todo):
-        if store is not None:
-            store.save(spec, rec)
-        records[spec.name] = rec
-        if progress is not None:
-            progress(len(records), len(specs), spec)
-    return {n: records[n] for n in names}
+    from anmrehab.experiments import runs
+
+    return runs.run_specs(specs, executor, store, progress, fn=execute)

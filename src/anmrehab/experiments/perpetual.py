@@ -54,9 +54,10 @@ DISCUSSION = [
     "Our input is one random movement per seed [paper: 'randomly changing movement "
     "trajectories']; the paper does not say how its random inputs were drawn.",
     "Movements whose fingertip path is short (shrug, swing, shrug + swing) have a small "
-    "best-constant DTW. A silent motor group outputs the top of its range (SPEC §1.4), so "
-    "holding the other motors still needs coincident spikes, and the learned path can stay "
-    "above the flat line even when the improvement rate looks like the paper's.",
+    "best-constant DTW. The other motors must stay still, which a group of firing neurons "
+    "does only by chance; a silent group outputs its rest angle (silent='rest', chosen by "
+    "measurement, docs/deviations.md), yet the learned path can stay near the flat line even "
+    "when the improvement rate looks like the paper's.",
     "R²: the paper's very negative values (−3 to −17) are for the movements where one axis of "
     "the fingertip barely moves (shrug, swing, side-lift, shrug + swing, shrug + side-lift). An "
     "R² averaged over the x, y and z axes (scikit-learn's default for (N, 3) arrays) is "

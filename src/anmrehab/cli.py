@@ -989,7 +989,14 @@ def compare_command(suite, scale, seeds, data, workers, scheduler, out, no_plot)
     so the same command after an interruption resumes; a folder made with other settings is
     refused.
     """
+    import os
     import time
+
+    # One BLAS thread per process: every run is single-threaded and runs go in parallel.
+    # pycma's small eigendecompositions are ~10x slower with OpenBLAS threads on a busy machine.
+    # Set before numpy is imported here and inherited by the worker processes.
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
 
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn

@@ -1,0 +1,77 @@
+"""The ANM itself behind the learners' API, so that every comparison runs it the same way.
+
+It is :class:`anmrehab.anm.ANM`, unchanged, learning against an
+:class:`~anmrehab.baselines.base.Evaluator`: cycles run while the budget still holds a whole
+cycle's evaluations (a cytoskeletal cycle evaluates ``params.n_subnets`` subnets, a reference
+cycle ``params.n_high_level`` masks; 8 each by default), so a budget that is not a multiple of
+8 is used only down to the last whole cycle.
+
+A task whose G groups do not divide ``neurons_per_subnet`` gets the next multiple of G (33 for
+a Cartesian task with G = 3, SPEC §1.1). A warm start is the ANM's own transfer: the whole end
+state (genomes, spike cache, masks, elite) starts the new task through ``ANM(state=…,
+transfer=True)``, which re-encodes the input and re-evaluates the elite (the carry-over). The
+cycle counter carries on; the new run draws from the ``rng`` it is given.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+
+from anmrehab.anm import ANM, ANMParams
+from anmrehab.baselines.base import (
+    LEARNER,
+    Evaluator,
+    History,
+    Timer,
+    check_run_args,
+    finish,
+    register,
+)
+
+__all__ = ["ANMLearner", "params_for"]
+
+
+def params_for(params: ANMParams, task) -> ANMParams:
+    """``params`` with ``neurons_per_subnet`` rounded up to a multiple of the task's groups."""
+    g = int(task.n_groups)
+    m = int(params.neurons_per_subnet)
+    if m % g == 0:
+        return params
+    return params.replace(neurons_per_subnet=g * math.ceil(m / g))
+
+
+def cycle_cost(anm: ANM) -> int:
+    """Fitness evaluations the ANM's next cycle makes."""
+    st = anm.state
+    return int(st.raster.shape[0] if anm.level == "cytoskeletal" else st.masks.shape[0])
+
+
+@register("anm")
+@dataclass(frozen=True)
+class ANMLearner:
+    """The artificial neuromolecular system (SPEC §1), counted in fitness evaluations."""
+
+    params: ANMParams = field(default_factory=ANMParams)
+
+    kind = LEARNER
+
+    def run(self, task, budget, rng, *, start: History | None = None) -> History:
+        check_run_args(self, task, budget, rng, start)
+        ev = Evaluator(task, budget)
+        p = params_for(self.params, task)
+        with Timer() as timer:
+            if start is None:
+                anm = ANM(ev, p, rng=rng)
+            else:
+                state = copy.deepcopy(start.state)
+                state.rng = rng
+                anm = ev.carry(lambda: ANM(ev, p, state=state, transfer=True))
+            cycle0 = anm.state.cycle
+            while ev.remaining >= cycle_cost(anm):
+                anm.step()
+            seqs = anm.best_sequences()
+            output = anm.best_output()
+        info = {"cycles": anm.state.cycle - cycle0, "params_digest": p.digest()}
+        return finish(self, ev, timer, output, seqs, state=anm.state, info=info)

@@ -34,21 +34,27 @@ def main() -> None:
     d = measure_dtw(args.repeats)
     f = measure_fk(args.n_fk, args.repeats)
     r = d["ratios"]
-    print(f"machine: {platform.platform()}, Python {platform.python_version()}, "
-          f"fastdtw build: {d['info']['fastdtw_build']}")
+    print(
+        f"machine: {platform.platform()}, Python {platform.python_version()}, "
+        f"fastdtw build: {d['info']['fastdtw_build']}"
+    )
     print("DTW, 50-point 3-D pairs, time per pair:")
     for k, v in d["pair_s"].items():
         print(f"  {k:<24} {v * 1e6:9.2f} µs" if v is not None else f"  {k:<24} n/a")
-    print(f"  → ours (dtw3) is {r['fastdtw_over_dtw3']:.1f}× faster than compiled fastdtw and "
-          f"{r['dtaidistance_over_dtw3']:.1f}× faster than dtaidistance "
-          f"(with input checks, dtw: {r['fastdtw_over_dtw']:.1f}× and "
-          f"{r['dtaidistance_over_dtw']:.1f}×)")
+    print(
+        f"  → ours (dtw3) is {r['fastdtw_over_dtw3']:.1f}× faster than compiled fastdtw and "
+        f"{r['dtaidistance_over_dtw3']:.1f}× faster than dtaidistance "
+        f"(with input checks, dtw: {r['fastdtw_over_dtw']:.1f}× and "
+        f"{r['dtaidistance_over_dtw']:.1f}×)"
+    )
     print("DTW, one target against 1,000 candidates:")
     for k, v in d["many_s"].items():
         print(f"  {k:<28} {v * 1e3:9.2f} ms" if v is not None else f"  {k:<28} n/a")
-    print(f"  → dtw_many is {r['loop_fastdtw_over_dtw_many']:.1f}× faster than a fastdtw loop "
-          f"and {r['dtaidistance_block_over_dtw_many']:.1f}× faster than dtaidistance's "
-          f"distance_matrix_fast")
+    print(
+        f"  → dtw_many is {r['loop_fastdtw_over_dtw_many']:.1f}× faster than a fastdtw loop "
+        f"and {r['dtaidistance_block_over_dtw_many']:.1f}× faster than dtaidistance's "
+        f"distance_matrix_fast"
+    )
     print(f"Forward kinematics, {f['n']:,} configurations:")
     for k, v in f["total_s"].items():
         print(f"  {k:<24} {v * 1e3:9.2f} ms")

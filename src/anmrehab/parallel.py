@@ -109,6 +109,11 @@ class ProcessExecutor(Executor):
         if self.workers < 1:
             raise OptionError(f"workers must be ≥ 1, got {workers}")
         self.description = f"processes ({self.workers} workers)"
+        # One BLAS thread per worker: every run is single-threaded and the runs go in
+        # parallel; pycma's small eigendecompositions ran ~10x slower with OpenBLAS threads on
+        # a busy machine. The worker processes inherit this environment.
+        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            os.environ.setdefault(var, "1")
         method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
         ctx = mp.get_context(method)
         if method == "forkserver" and preload:

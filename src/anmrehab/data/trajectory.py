@@ -1,8 +1,9 @@
 """A 3-D trajectory: N points in space, sampled every ``dt`` seconds, with a name.
 
 CSV format: a header line ``x,y,z`` (or ``t,x,y,z``; column order is free), then one point per
-line. Blank lines and comment lines starting with ``#`` are skipped. With a ``t`` column the times must increase strictly; a non-uniform time column is
-resampled linearly onto a uniform grid of the same length (and a warning says so).
+line; blank lines and comment lines starting with ``#`` are skipped. With a ``t`` column the
+times must increase strictly; a non-uniform time column is resampled linearly onto a uniform
+grid of the same length (and a warning says so).
 """
 
 from __future__ import annotations

@@ -1,0 +1,5 @@
+"""``python -m anmrehab.cli``."""
+
+from anmrehab.cli import main
+
+main()

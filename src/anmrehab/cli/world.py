@@ -1,0 +1,106 @@
+"""``anmrehab world``: the Artificial World dataset."""
+
+from __future__ import annotations
+
+import click
+
+from anmrehab.cli.app import cli
+
+
+@cli.command("world")
+@click.option(
+    "--out",
+    "out",
+    required=True,
+    metavar="DIR",
+    help="Folder to write (created if missing; files of the same name are replaced).",
+)
+@click.option(
+    "--servo",
+    is_flag=True,
+    help="Record the fingertip through MuJoCo servo mode (position actuators) "
+    "instead of the kinematics.",
+)
+@click.option("--no-plot", is_flag=True, help="Skip the PNG figures.")
+def world_command(out: str, servo: bool, no_plot: bool) -> None:
+    """Write the Artificial World dataset: the 15 movement combinations, as CSV and figures.
+
+    Each CSV (t,x,y,z: 50 fingertip points every 0.3 s) is named after its movements, e.g.
+    shrug+swing.csv. world_paths.png shows the fingertip paths with the arm at rest, and
+    world_angles.png the preset motor angle profiles.
+    """
+    import time
+    from pathlib import Path
+
+    import numpy as np
+    from rich.console import Console
+    from rich.table import Table
+
+    from anmrehab.arm import movements
+    from anmrehab.data.trajectory import write_csv
+    from anmrehab.errors import OptionError
+
+    start = time.perf_counter()
+    folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        raise OptionError(
+            f"--out {out}: is a file, not a folder; give a folder path (it is created if missing)"
+        )
+    deviation = None
+    if servo:
+        from anmrehab.arm.servo import servo_world_dataset
+
+        results = servo_world_dataset()
+        dataset = {name: r.trajectory(name) for name, r in results.items()}
+        deviation = {name: float(r.deviation.max()) for name, r in results.items()}
+    else:
+        dataset = movements.world_dataset()
+    written = []
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        for name, traj in dataset.items():
+            written.append(write_csv(traj, folder / f"{name}.csv"))
+        if not no_plot:
+            from anmrehab.arm.plot import plot_angles, plot_world
+
+            mode = "servo mode" if servo else "kinematics"
+            title = f"Artificial World: fingertip paths of the 15 movement combinations ({mode})"
+            written.append(plot_world(dataset, folder / "world_paths.png", title=title))
+            written.append(
+                plot_angles(
+                    movements.angle_profiles(movements.MOVEMENTS),
+                    movements.DT,
+                    folder / "world_angles.png",
+                )
+            )
+    except OSError as exc:
+        raise OptionError(
+            f"--out {out}: cannot write {exc.filename or 'there'} ({exc.strerror or exc})"
+        ) from None
+
+    table = Table(title=f"Artificial World ({'servo mode' if servo else 'kinematics'})")
+    table.add_column("movement", no_wrap=True)
+    table.add_column("DOF", justify="right")
+    table.add_column("reach (m)", justify="right")
+    table.add_column("path (m)", justify="right")
+    if deviation is not None:
+        table.add_column("servo dev (mm)", justify="right")
+    for name, traj in dataset.items():
+        p = traj.points
+        row = [
+            name,
+            str(name.count("+") + 1),
+            f"{np.linalg.norm(p - p[0], axis=1).max():.3f}",
+            f"{np.linalg.norm(np.diff(p, axis=0), axis=1).sum():.3f}",
+        ]
+        if deviation is not None:
+            row.append(f"{1000 * deviation[name]:.2f}")
+        table.add_row(*row)
+    console = Console()
+    console.print(table)
+    n_png = sum(p.suffix == ".png" for p in written)
+    n_points = len(next(iter(dataset.values())))
+    console.print(
+        f"wrote {len(dataset)} CSV ({n_points} points every {movements.DT:g} s) and "
+        f"{n_png} PNG to {folder} in {time.perf_counter() - start:.1f} s"
+    )

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import sys
-
 import click
 
 from anmrehab.cli.app import cli
+from anmrehab.cli.runner import executor_options, run_with_progress
 
 
 @cli.command("compare")
@@ -37,18 +36,7 @@ from anmrehab.cli.app import cli
     metavar="PATH",
     help="A TRSP folder for --suite toronto [default: the synthetic stand-in].",
 )
-@click.option(
-    "--workers",
-    type=click.IntRange(min=1),
-    default=None,
-    help="Local worker processes [default: every core]; 1 runs serially in this process.",
-)
-@click.option(
-    "--scheduler",
-    default=None,
-    metavar="tcp://HOST:PORT",
-    help='Send the runs to this Dask scheduler instead (pip install "anmrehab[dask]").',
-)
+@executor_options
 @click.option(
     "--out",
     "out",
@@ -68,7 +56,6 @@ def compare_command(suite, scale, seeds, data, workers, scheduler, out, no_plot)
     import time
 
     from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from anmrehab.experiments import compare
     from anmrehab.parallel import make_executor, parse_scheduler
@@ -82,31 +69,16 @@ def compare_command(suite, scale, seeds, data, workers, scheduler, out, no_plot)
     console = Console(stderr=True)
     with make_executor(workers, scheduler, preload=("anmrehab.baselines",)) as ex:
         manifest = compare.open_folder(p, executor=ex.description)
-        before = sum(p.store.path(s).is_file() for s in p.specs)
-        progress = Progress(
-            TextColumn("[bold]runs {task.fields[runs]}"),
-            BarColumn(),
-            TextColumn("{task.percentage:>3.0f}% of {task.total:,.0f} evaluations"),
-            TimeElapsedColumn(),
+        records, before = run_with_progress(
+            p,
+            ex,
+            compare.run,
+            total=p.cost,
+            label="of {task.total:,.0f} evaluations",
+            out=out,
             console=console,
-            disable=not console.is_terminal,
+            eta=False,
         )
-        try:
-            with progress:
-                bar = progress.add_task("compare", total=max(p.cost, 1), runs="")
-
-                def on_run(done, total, evals_done, evals_total):
-                    progress.update(bar, completed=evals_done, runs=f"{done}/{total}")
-
-                records = compare.run(p, ex, on_run)
-        except KeyboardInterrupt:
-            done = sum(p.store.path(s).is_file() for s in p.specs)
-            click.echo(
-                f"anmrehab: interrupted with {done}/{len(p.specs)} runs recorded in {out}; "
-                "run the same command again to finish",
-                err=True,
-            )
-            sys.exit(130)
     sections = compare.results(p, records)
     manifest = compare.finish(p, manifest, records, wall_time_s=time.perf_counter() - t0)
     written = compare.write_report(out, sections, manifest, figures=not no_plot)

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import sys
-
 import click
 
 from anmrehab.cli.app import cli
 from anmrehab.cli.plan import _toronto_dataset
+from anmrehab.cli.runner import executor_options, run_with_progress
 
 
 @cli.group("reproduce")
@@ -30,18 +29,7 @@ def reproduce_group() -> None:
     default=None,
     help="Seeds 0..K-1 [default: 3; 2 at smoke scale].",
 )
-@click.option(
-    "--workers",
-    type=click.IntRange(min=1),
-    default=None,
-    help="Local worker processes [default: every core]; 1 runs serially in this process.",
-)
-@click.option(
-    "--scheduler",
-    default=None,
-    metavar="tcp://HOST:PORT",
-    help='Send the runs to this Dask scheduler instead (pip install "anmrehab[dask]").',
-)
+@executor_options
 @click.option(
     "--out",
     "out",
@@ -61,13 +49,6 @@ def reproduce_world_command(scale, seeds, workers, scheduler, out, no_plot) -> N
     import time
 
     from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
 
     from anmrehab.experiments import reproduce
     from anmrehab.experiments.scales import get_scale
@@ -83,35 +64,15 @@ def reproduce_world_command(scale, seeds, workers, scheduler, out, no_plot) -> N
     console = Console(stderr=True)
     with make_executor(workers, scheduler, preload=("anmrehab.experiments.world",)) as ex:
         manifest = reproduce.open_folder(p, executor=ex.description)
-        before = sum(p.store.path(s).is_file() for s in p.specs)
-        progress = Progress(
-            TextColumn("[bold]runs {task.fields[runs]}"),
-            BarColumn(),
-            TextColumn("{task.percentage:>3.0f}% of {task.total:,.0f} cycles, elapsed"),
-            TimeElapsedColumn(),
-            TextColumn("left"),
-            TimeRemainingColumn(),
+        records, before = run_with_progress(
+            p,
+            ex,
+            reproduce.run,
+            total=p.cycles,
+            label="of {task.total:,.0f} cycles",
+            out=out,
             console=console,
-            disable=not console.is_terminal,
         )
-        try:
-            with progress:
-                bar = progress.add_task(
-                    "reproduce", total=max(p.cycles, 1), runs=f"{before}/{len(p.specs)}"
-                )
-
-                def on_run(done, total, cycles_done, cycles_total):
-                    progress.update(bar, completed=cycles_done, runs=f"{done}/{total}")
-
-                records = reproduce.run(p, ex, on_run)
-        except KeyboardInterrupt:
-            done = sum(p.store.path(s).is_file() for s in p.specs)
-            click.echo(
-                f"anmrehab: interrupted with {done}/{len(p.specs)} runs recorded in {out}; "
-                "run the same command again to finish",
-                err=True,
-            )
-            sys.exit(130)
     sections = reproduce.results(p, records)
     manifest = reproduce.finish(
         p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
@@ -162,18 +123,7 @@ def reproduce_world_command(scale, seeds, workers, scheduler, out, no_plot) -> N
     show_default=True,
     help="The learner's fixed bounds: those of each movement and arm, or the whole dataset's.",
 )
-@click.option(
-    "--workers",
-    type=click.IntRange(min=1),
-    default=None,
-    help="Local worker processes [default: every core]; 1 runs serially in this process.",
-)
-@click.option(
-    "--scheduler",
-    default=None,
-    metavar="tcp://HOST:PORT",
-    help='Send the runs to this Dask scheduler instead (pip install "anmrehab[dask]").',
-)
+@executor_options
 @click.option(
     "--out",
     "out",
@@ -195,13 +145,6 @@ def reproduce_toronto_command(
     import time
 
     from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
 
     from anmrehab.experiments import toronto_reproduce as tr
     from anmrehab.experiments.toronto import get_scale, prepare
@@ -218,35 +161,15 @@ def reproduce_toronto_command(
     p = tr.plan(sc, n_seeds, out, data)
     with make_executor(workers, scheduler, preload=("anmrehab.experiments.toronto",)) as ex:
         manifest = tr.open_folder(p, executor=ex.description)
-        before = sum(p.store.path(s).is_file() for s in p.specs)
-        progress = Progress(
-            TextColumn("[bold]runs {task.fields[runs]}"),
-            BarColumn(),
-            TextColumn("{task.percentage:>3.0f}% of ≤ {task.total:,.0f} cycles"),
-            TimeElapsedColumn(),
-            TextColumn("left"),
-            TimeRemainingColumn(),
+        records, before = run_with_progress(
+            p,
+            ex,
+            tr.run,
+            total=p.cycles,
+            label="of ≤ {task.total:,.0f} cycles",
+            out=out,
             console=console,
-            disable=not console.is_terminal,
         )
-        try:
-            with progress:
-                bar = progress.add_task(
-                    "reproduce", total=max(p.cycles, 1), runs=f"{before}/{len(p.specs)}"
-                )
-
-                def on_run(done, total, cycles_done, cycles_total):
-                    progress.update(bar, completed=cycles_done, runs=f"{done}/{total}")
-
-                records = tr.run(p, ex, on_run)
-        except KeyboardInterrupt:
-            done = sum(p.store.path(s).is_file() for s in p.specs)
-            click.echo(
-                f"anmrehab: interrupted with {done}/{len(p.specs)} runs recorded in {out}; "
-                "run the same command again to finish",
-                err=True,
-            )
-            sys.exit(130)
     sections = tr.results(p, records)
     manifest = tr.finish(
         p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before

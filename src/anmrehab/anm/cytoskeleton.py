@@ -306,6 +306,44 @@ def _simulate_one(
 
 
 @njit(cache=True, nogil=True)
+def _simulate_neuron(
+    ctype,
+    map_h,
+    map_v,
+    readin,
+    readout,
+    s,
+    n,
+    input_lines,
+    delta_in,
+    delays,
+    energies,
+    thresholds,
+    refractory_site,
+    refractory_neuron,
+    raster,
+):
+    """Simulate neuron ``n`` of subnet ``s`` into a cleared ``raster[s, n]``."""
+    raster[s, n, :] = 0
+    _simulate_one(
+        ctype[s, n],
+        map_h[s, n],
+        map_v[s, n],
+        readin[s, n],
+        readout[s, n],
+        input_lines,
+        delta_in,
+        raster.shape[2],
+        delays,
+        energies,
+        thresholds,
+        refractory_site,
+        refractory_neuron,
+        raster[s, n],
+    )
+
+
+@njit(cache=True, nogil=True)
 def simulate_population(
     ctype,
     map_h,
@@ -328,27 +366,26 @@ def simulate_population(
     Returns the number of neurons simulated.
     """
     n_sub, n_neu = which.shape
-    n_steps = raster.shape[2]
     count = 0
     for s in range(n_sub):
         for n in range(n_neu):
             if which[s, n]:
-                raster[s, n, :] = 0
-                _simulate_one(
-                    ctype[s, n],
-                    map_h[s, n],
-                    map_v[s, n],
-                    readin[s, n],
-                    readout[s, n],
+                _simulate_neuron(
+                    ctype,
+                    map_h,
+                    map_v,
+                    readin,
+                    readout,
+                    s,
+                    n,
                     input_lines,
                     delta_in,
-                    n_steps,
                     delays,
                     energies,
                     thresholds,
                     refractory_site,
                     refractory_neuron,
-                    raster[s, n],
+                    raster,
                 )
                 count += 1
     return count
@@ -373,27 +410,25 @@ def simulate_population_parallel(
 ):
     """As :func:`simulate_population`, with neurons spread over threads (same results)."""
     n_sub, n_neu = which.shape
-    n_steps = raster.shape[2]
-    total = n_sub * n_neu
-    for i in prange(total):
+    for i in prange(n_sub * n_neu):
         s = i // n_neu
         n = i - s * n_neu
         if which[s, n]:
-            raster[s, n, :] = 0
-            _simulate_one(
-                ctype[s, n],
-                map_h[s, n],
-                map_v[s, n],
-                readin[s, n],
-                readout[s, n],
+            _simulate_neuron(
+                ctype,
+                map_h,
+                map_v,
+                readin,
+                readout,
+                s,
+                n,
                 input_lines,
                 delta_in,
-                n_steps,
                 delays,
                 energies,
                 thresholds,
                 refractory_site,
                 refractory_neuron,
-                raster[s, n],
+                raster,
             )
     return int(which.sum())

@@ -228,66 +228,21 @@ def _labelled(sections, flag: str | None):
 
 
 def render_markdown(sections, manifest: dict, *, title: str, flag: str | None) -> str:
-    out = [f"# {title}", ""]
-    if flag:
-        out += [f"**{flag}**", ""]
-    out += [*header_lines(manifest), "", "## How to read the tables", ""]
-    out += [f"- {x}" for x in READING] + [""]
-    for sec in sections:
-        out += [f"## {sec.title}", "", sec.description, ""]
-        for t in sec.tables:
-            out += [to_markdown(t), ""]
-            if t.findings:
-                out += ["Findings:", ""] + [f"- {f}" for f in t.findings] + [""]
-        for f in sec.figures:
-            out += [f"![{f.title}]({f.id}.png)", ""]
-            if f.caption:
-                out += [f"*{f.caption}*", ""]
-        if sec.discussion:
-            out += ["### What differs and why", ""] + [f"- {d}" for d in sec.discussion] + [""]
-    return "\n".join(out).rstrip() + "\n"
+    """``report.md``: the shared renderer with the Toronto header and reading notes."""
+    from anmrehab.report.markdown import render_markdown as render
+
+    return render(
+        sections, manifest, title=title, header=header_lines(manifest), reading=READING, banner=flag
+    )
 
 
 def render_html(sections, manifest: dict, *, title: str, flag: str | None) -> str:
-    import html
+    """``report.html``: the shared renderer with the Toronto header and reading notes."""
+    from anmrehab.report.html import render_html as render
 
-    from anmrehab.report.html import _CSS, inline, table_html
-
-    parts = [
-        f"<!doctype html><html lang='en'><head><meta charset='utf-8'>"
-        f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>",
-        f"<h1>{html.escape(title)}</h1>",
-    ]
-    if flag:
-        parts.append(f"<p style='color:#b00000'><b>{html.escape(flag)}</b></p>")
-    parts.append("<ul>")
-    parts += [f"<li>{inline(x[2:])}</li>" for x in header_lines(manifest)]
-    parts += ["</ul>", "<h2>How to read the tables</h2>", "<ul>"]
-    parts += [f"<li>{inline(x)}</li>" for x in READING] + ["</ul>"]
-    for sec in sections:
-        parts += [
-            f"<h2 id='{html.escape(sec.name)}'>{inline(sec.title)}</h2>",
-            f"<p>{inline(sec.description)}</p>",
-        ]
-        for t in sec.tables:
-            parts += [f"<h3 id='{t.id}'>{inline(t.title)}</h3>", table_html(t)]
-            if t.notes:
-                parts += ["<ul class='notes'>"] + [f"<li>{inline(n)}</li>" for n in t.notes]
-                parts.append("</ul>")
-            if t.findings:
-                parts += ["<p><b>Findings</b></p><ul>"]
-                parts += [f"<li>{inline(f)}</li>" for f in t.findings] + ["</ul>"]
-        for f in sec.figures:
-            cap = f"<figcaption>{inline(f.caption)}</figcaption>" if f.caption else ""
-            parts.append(
-                f"<figure><img src='{html.escape(f.id)}.png' "
-                f"alt='{html.escape(f.title)}'>{cap}</figure>"
-            )
-        if sec.discussion:
-            parts += ["<h3>What differs and why</h3><ul>"]
-            parts += [f"<li>{inline(d)}</li>" for d in sec.discussion] + ["</ul>"]
-    parts.append("</body></html>\n")
-    return "\n".join(parts)
+    return render(
+        sections, manifest, title=title, header=header_lines(manifest), reading=READING, banner=flag
+    )
 
 
 def write_report(

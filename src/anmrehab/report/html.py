@@ -62,19 +62,32 @@ def table_html(table) -> str:
     )
 
 
-def render_html(sections, manifest: dict, *, title: str) -> str:
-    """The whole report as an HTML page."""
+def render_html(
+    sections,
+    manifest: dict,
+    *,
+    title: str,
+    header: list[str] | None = None,
+    reading: list[str] | None = None,
+    banner: str | None = None,
+) -> str:
+    """The whole report as an HTML page (``header``, ``reading`` and ``banner`` as for
+    :func:`anmrehab.report.markdown.render_markdown`)."""
     from anmrehab.report.markdown import READING, header_lines
 
     parts = [
         f"<!doctype html><html lang='en'><head><meta charset='utf-8'>"
         f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>",
         f"<h1>{html.escape(title)}</h1>",
-        "<ul>",
     ]
-    parts += [f"<li>{inline(x[2:])}</li>" for x in header_lines(manifest)]
+    if banner:
+        parts.append(f"<p style='color:#b00000'><b>{html.escape(banner)}</b></p>")
+    parts.append("<ul>")
+    parts += [
+        f"<li>{inline(x[2:])}</li>" for x in (header_lines(manifest) if header is None else header)
+    ]
     parts += ["</ul>", "<h2>How to read the tables</h2>", "<ul>"]
-    parts += [f"<li>{inline(x)}</li>" for x in READING]
+    parts += [f"<li>{inline(x)}</li>" for x in (READING if reading is None else reading)]
     parts.append("</ul>")
     for sec in sections:
         parts += [

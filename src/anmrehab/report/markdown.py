@@ -74,12 +74,27 @@ READING = [
 ]
 
 
-def render_markdown(sections, manifest: dict, *, title: str) -> str:
-    """The whole report as Markdown (figures linked as ``<id>.png`` beside it)."""
+def render_markdown(
+    sections,
+    manifest: dict,
+    *,
+    title: str,
+    header: list[str] | None = None,
+    reading: list[str] | None = None,
+    banner: str | None = None,
+) -> str:
+    """The whole report as Markdown (figures linked as ``<id>.png`` beside it).
+
+    ``header`` (Markdown list lines) and ``reading`` default to the Artificial World's
+    :func:`header_lines` and :data:`READING`; ``banner`` (e.g. a synthetic-data warning) is
+    printed in bold under the title.
+    """
     out = [f"# {title}", ""]
-    out += header_lines(manifest)
+    if banner:
+        out += [f"**{banner}**", ""]
+    out += header_lines(manifest) if header is None else header
     out += ["", "## How to read the tables", ""]
-    out += [f"- {x}" for x in READING]
+    out += [f"- {x}" for x in (READING if reading is None else reading)]
     out.append("")
     for sec in sections:
         out += [f"## {sec.title}", "", sec.description, ""]

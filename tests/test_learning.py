@@ -157,7 +157,8 @@ def test_cli_learn_prints_best_constant(tmp_path, files, capsys):
         (lambda d, i, t: ["--task", "arms"], "--task"),
         (lambda d, i, t: ["--set", "delta_mx=3"], "did you mean 'delta_max'"),
         (lambda d, i, t: ["--set", "delta_max=x"], "not a valid int"),
-        (lambda d, i, t: ["--init", str(i)], "truncated or corrupt"),
+        (lambda d, i, t: ["--init", str(i)], "not an .npz archive"),
+        (lambda d, i, t: ["--set", "refractory_site=-1"], "must be ≥ 0"),
         (lambda d, i, t: ["--resume", str(d)], "no run.json"),
     ],
 )

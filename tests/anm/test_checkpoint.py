@@ -103,9 +103,12 @@ def test_flipped_bytes_are_refused_or_harmless(tmp_path, toy_task, small_params)
 
 
 def test_not_a_checkpoint(tmp_path, toy_task):
-    (tmp_path / "x.npz").write_text("hello")
-    with pytest.raises(CheckpointError, match="truncated or corrupt"):
+    (tmp_path / "x.npz").write_text("x,y,z\n0,0,0\n")
+    with pytest.raises(CheckpointError, match=r"not an \.npz archive"):
         ANM.load(tmp_path / "x.npz", toy_task)
+    (tmp_path / "y.npz").write_bytes(b"PK\x03\x04" + b"\0" * 40)
+    with pytest.raises(CheckpointError, match="truncated or corrupt"):
+        ANM.load(tmp_path / "y.npz", toy_task)
     with pytest.raises(CheckpointError, match="no such"):
         ANM.load(tmp_path / "missing.npz", toy_task)
 

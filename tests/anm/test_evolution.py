@@ -85,9 +85,11 @@ def test_parallel_kernel_changes_nothing(toy_task, small_params):
 
 def test_global_rng_untouched(toy_task, small_params):
     np.random.seed(99)  # noqa: NPY002 - the legacy global RNG is what must stay untouched
-    before = np.random.get_state()[1].copy()  # noqa: NPY002
+    before = np.random.get_state()  # noqa: NPY002
     ANM(toy_task, small_params, seed=1).run(10)
-    assert np.array_equal(np.random.get_state()[1], before)  # noqa: NPY002
+    after = np.random.get_state()  # noqa: NPY002
+    assert before[0] == after[0] and np.array_equal(before[1], after[1])
+    assert before[2:] == after[2:]  # position, Gaussian cache
 
 
 def test_switching_task_re_evaluates_the_elite(small_params):

@@ -32,7 +32,15 @@ def test_round_trip_and_digest():
         {"delays": (1, 2)},
         {"output_range": "x"},
         {"grid": 0},
+        {"grid": 1000},
         {"n_readin": 100},
+        {"delays": (0, 0, 5)},
+        {"thresholds": (0, 0, 0)},
+        {"energies": (-1, -1, -1)},
+        {"refractory_site": -1},
+        {"refractory_neuron": -3},
+        {"tail_steps": -5},
+        {"levels": 5000},
     ],
 )
 def test_bad_values_are_refused(bad):

@@ -103,6 +103,13 @@ def _open(path):
     p = Path(path)
     if not p.is_file():
         raise CheckpointError(f"{path}: no such checkpoint file")
+    with open(p, "rb") as fh:
+        magic = fh.read(4)
+    if magic != b"PK\x03\x04":  # every .npz is a zip archive
+        raise CheckpointError(
+            f"{path}: not an anmrehab checkpoint (not an .npz archive); pass the "
+            "checkpoint.npz of a run folder"
+        )
     try:
         with np.load(p, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}

@@ -133,8 +133,19 @@ class ANMParams:
             if len(v) != 3:
                 raise OptionError(f"ANMParams.{name} needs 3 values (C1, C2, C3), got {v}")
             object.__setattr__(self, name, v)
-        if max(self.delays) < 1:
-            raise OptionError("ANMParams.delays must be ≥ 1 step")
+        if min(self.delays) < 1:
+            raise OptionError(f"ANMParams.delays must each be ≥ 1 step, got {self.delays}")
+        if min(self.thresholds) < 1:
+            raise OptionError(f"ANMParams.thresholds must each be ≥ 1, got {self.thresholds}")
+        if min(self.energies) < 0:
+            raise OptionError(f"ANMParams.energies must each be ≥ 0, got {self.energies}")
+        for name in ("refractory_site", "refractory_neuron", "tail_steps"):
+            if int(getattr(self, name)) < 0:
+                raise OptionError(f"ANMParams.{name} must be ≥ 0, got {getattr(self, name)}")
+        if not 2 <= self.grid <= 32:
+            raise OptionError(f"ANMParams.grid must be in [2, 32], got {self.grid}")
+        if self.levels > 1000:  # readin enzymes store the line in 16 bits
+            raise OptionError(f"ANMParams.levels must be ≤ 1000, got {self.levels}")
 
     # --- derived sizes
     @property

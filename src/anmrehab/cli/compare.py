@@ -31,7 +31,9 @@ from anmrehab.cli.runner import executor_options, run_with_progress
     help="Seeds 0..K-1 [default: 10; 2 at smoke scale].",
 )
 @click.option(
+    "--trsp",
     "--data",
+    "data",
     default=None,
     metavar="PATH",
     help="A TRSP folder for --suite toronto [default: the synthetic stand-in].",

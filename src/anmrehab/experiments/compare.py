@@ -1312,58 +1312,17 @@ def header_lines(manifest: dict) -> list[str]:
 
 
 def render_markdown(sections, manifest: dict, *, title: str) -> str:
-    from anmrehab.report.tables import to_markdown
+    """``compare.md``: the shared renderer with this comparison's header."""
+    from anmrehab.report.markdown import render_markdown as render
 
-    out = [f"# {title}", "", *header_lines(manifest), ""]
-    for sec in sections:
-        out += [f"## {sec.title}", "", sec.description, ""]
-        for t in sec.tables:
-            out += [to_markdown(t), ""]
-            if t.findings:
-                out += ["Findings:", ""] + [f"- {f}" for f in t.findings] + [""]
-        for f in sec.figures:
-            out += [f"![{f.title}]({f.id}.png)", ""]
-            if f.caption:
-                out += [f"*{f.caption}*", ""]
-    return "\n".join(out).rstrip() + "\n"
+    return render(sections, manifest, title=title, header=header_lines(manifest), reading=[])
 
 
 def render_html(sections, manifest: dict, *, title: str) -> str:
-    import html
+    """``compare.html``: the shared renderer with this comparison's header."""
+    from anmrehab.report.html import render_html as render
 
-    from anmrehab.report.html import _CSS, inline, table_html
-
-    parts = [
-        f"<!doctype html><html lang='en'><head><meta charset='utf-8'><title>"
-        f"{html.escape(title)}</title><style>{_CSS}</style></head><body>",
-        f"<h1>{html.escape(title)}</h1><ul>",
-        *[f"<li>{inline(x[2:])}</li>" for x in header_lines(manifest)],
-        "</ul>",
-    ]
-    for sec in sections:
-        parts += [
-            f"<h2 id='{html.escape(sec.name)}'>{inline(sec.title)}</h2>",
-            f"<p>{inline(sec.description)}</p>",
-        ]
-        for t in sec.tables:
-            parts += [f"<h3 id='{t.id}'>{inline(t.title)}</h3>", table_html(t)]
-            if t.notes:
-                parts += ["<ul class='notes'>", *[f"<li>{inline(n)}</li>" for n in t.notes]]
-                parts.append("</ul>")
-            if t.findings:
-                parts += [
-                    "<p><b>Findings</b></p><ul>",
-                    *[f"<li>{inline(f)}</li>" for f in t.findings],
-                    "</ul>",
-                ]
-        for f in sec.figures:
-            cap = f"<figcaption>{inline(f.caption)}</figcaption>" if f.caption else ""
-            parts.append(
-                f"<figure><img src='{html.escape(f.id)}.png' alt='{html.escape(f.title)}'>"
-                f"{cap}</figure>"
-            )
-    parts.append("</body></html>\n")
-    return "\n".join(parts)
+    return render(sections, manifest, title=title, header=header_lines(manifest), reading=[])
 
 
 def write_report(out, sections, manifest: dict, *, figures: bool = True) -> list[Path]:

@@ -86,9 +86,11 @@ def render_html(
     parts += [
         f"<li>{inline(x[2:])}</li>" for x in (header_lines(manifest) if header is None else header)
     ]
-    parts += ["</ul>", "<h2>How to read the tables</h2>", "<ul>"]
-    parts += [f"<li>{inline(x)}</li>" for x in (READING if reading is None else reading)]
     parts.append("</ul>")
+    reading = READING if reading is None else reading
+    if reading:  # an empty list leaves the section out
+        parts += ["<h2>How to read the tables</h2>", "<ul>"]
+        parts += [f"<li>{inline(x)}</li>" for x in reading] + ["</ul>"]
     for sec in sections:
         parts += [
             f"<h2 id='{html.escape(sec.name)}'>{inline(sec.title)}</h2>",

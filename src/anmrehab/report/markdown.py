@@ -93,9 +93,10 @@ def render_markdown(
     if banner:
         out += [f"**{banner}**", ""]
     out += header_lines(manifest) if header is None else header
-    out += ["", "## How to read the tables", ""]
-    out += [f"- {x}" for x in (READING if reading is None else reading)]
     out.append("")
+    reading = READING if reading is None else reading
+    if reading:  # an empty list leaves the section out
+        out += ["## How to read the tables", ""] + [f"- {x}" for x in reading] + [""]
     for sec in sections:
         out += [f"## {sec.title}", "", sec.description, ""]
         for t in sec.tables:

@@ -5,6 +5,8 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from anmrehab.data.trsp import TRSPWarning, load_dataset, locate
 from anmrehab.data.trsp.synth import write_synthetic
@@ -151,3 +153,45 @@ def test_missing_summary(tiny):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         load_dataset(tiny)  # the synthetic tree loads without any warning
+
+
+_CELL = st.one_of(
+    st.floats(-3, 3, allow_nan=False).map(lambda v: f"{v:.3f}"),
+    st.sampled_from(["", "nan", "abc", "1e999", " 0.5 "]),
+)
+_ROW = st.lists(_CELL, min_size=1, max_size=4).map(",".join)
+
+
+@settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    rows=st.lists(_ROW, min_size=0, max_size=60),
+    labels=st.lists(st.sampled_from(["1", "2", "4", "x", ""]), max_size=4),
+)
+def test_any_malformed_trial_loads_with_warnings_or_is_refused_by_name(
+    tmp_path_factory, rows, labels
+):
+    # Whatever the files hold, loading either gives a dataset (trimmed, with TRSPWarnings) or
+    # raises DatasetError naming the file; never another exception.
+    root = tmp_path_factory.mktemp("fuzz")
+    folder = root / "data_new" / "H01" / "Rch_Fwr_Bck_L"
+    folder.mkdir(parents=True)
+    (folder / "Joint_Positions.csv").write_text("\n".join(rows) + "\n")
+    (folder / "Labels.csv").write_text("\n".join(labels) + "\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", TRSPWarning)
+        try:
+            ds = load_dataset(root)
+        except DatasetError as exc:
+            assert (
+                "Joint_Positions.csv" in str(exc)
+                or "Labels.csv" in str(exc)
+                or ("Rch_Fwr_Bck_L" in str(exc))
+                or "no readable" in str(exc)
+            )
+            return
+    trial = ds.get("H01", "Fwr_Bck", "L")
+    assert trial.positions.shape[1:] == (25, 3)
+    assert trial.labels.shape == (trial.n_frames,)
+    assert np.isfinite(trial.positions).all()

@@ -79,3 +79,20 @@ def test_out_is_a_file(tmp_path, capsys):
     with pytest.raises(SystemExit):
         run(["--scale", "smoke", "--workers", "1", "--out", str(f)], capsys)
     assert "is a file" in capsys.readouterr().err
+
+
+def test_a_folder_from_another_anmrehab_version_is_refused(tmp_path, capsys, monkeypatch):
+    out = str(tmp_path / "w")
+    args = ["--scale", "smoke", "--seeds", "1", "--workers", "1", "--no-plot", "--out", out]
+    run(args, capsys)
+    import anmrehab.experiments.reproduce as reproduce_mod
+    import anmrehab.experiments.runs as runs_mod
+
+    monkeypatch.setattr(runs_mod, "__version__", "99.0.0")
+    if hasattr(reproduce_mod, "__version__"):
+        monkeypatch.setattr(reproduce_mod, "__version__", "99.0.0")
+    with pytest.raises(SystemExit) as exc:
+        run(args, capsys)
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and err.count("\n") == 1
+    assert "other settings" in err and ("version" in err or "99.0.0" in err)

@@ -103,3 +103,15 @@ def test_match_outputs(tiny, tmp_path, capsys):
     assert (out_dir / "heatmap_Sd2Sd_Bck_L_euclidean.png").is_file()
     assert (out_dir / "nearest_Sd2Sd_Bck_L_euclidean.csv").is_file()
     assert "never 0" in (out_dir / "match_Sd2Sd_Bck_L_euclidean.md").read_text()
+
+
+def test_info_lists_a_subject_with_no_readable_trial(tiny, tmp_path, capsys):
+    import shutil
+
+    root = tmp_path / "copy"
+    shutil.copytree(tiny, root)
+    for f in (root / "data_new" / "P04").glob("*/Joint_Positions.csv"):
+        f.write_text("not,a,number\n")
+    code, out, _ = run(["trsp", "info", str(root)], capsys)
+    assert code == 0
+    assert "unusable" in out and "P04" in out.split("unusable", 1)[1].splitlines()[0]

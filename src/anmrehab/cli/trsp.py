@@ -163,6 +163,22 @@ def trsp_info_command(path: str, strict: bool) -> None:
         f"({n_frames / 30 / 60:.1f} min at 30 Hz)",
         soft_wrap=True,
     )
+    from anmrehab.data.trsp.loader import locate
+    from anmrehab.data.trsp.names import parse_subject
+
+    subjects_dir, _ = locate(path)
+    on_disk = {
+        p.code
+        for d in subjects_dir.iterdir()
+        if d.is_dir() and (p := parse_subject(d.name)) is not None
+    }
+    unusable = sorted(on_disk - set(ds.subjects()))
+    if unusable:
+        console.print(
+            f"[red]unusable[/] (a subject folder with no readable trial; see the warnings): "
+            f"{', '.join(unusable)}",
+            soft_wrap=True,
+        )
     gaps = {s: g for s, g in ds.missing().items() if g}
     if gaps:
         console.print(

@@ -100,6 +100,30 @@ def rate(v1: float, v2: float) -> float:
     return improvement_rate(v1, v2)
 
 
+def transfer_columns(without_1: float, without_n: float, scratch_total: float, stage: dict) -> dict:
+    """With against without transfer (Table 8 and its Toronto counterparts), one row's cells.
+
+    ``stage`` is the transferred stage's summary (``carry_over``, ``first``, ``final``);
+    ``without_*`` are the from-scratch run at cycle 1 and at the same cycle, ``scratch_total``
+    the from-scratch run as long as source and target together.
+    """
+    first, final = stage["first"], stage["final"]
+    return {
+        "without_1": without_1,
+        "carry_over": stage["carry_over"],
+        "with_1": first,
+        "rate_1": rate(without_1, first),
+        "without_n": without_n,
+        "with_n": final,
+        "rate_n": rate(without_n, final),
+        "scratch_total": scratch_total,
+        "rate_total": rate(scratch_total, final),
+        "wins_1": bool(first < without_1),
+        "wins_n": bool(final < without_n),
+        "wins_total": bool(final < scratch_total),
+    }
+
+
 def band(
     histories: list[np.ndarray],
     label: str,

@@ -675,28 +675,18 @@ def run(p: ComparePlan, executor, progress=None) -> dict[str, dict]:
     after each run. Each finished run is written at once, so an interruption loses only the
     runs in flight.
     """
-    store = p.store
-    names = [s.name for s in p.specs]
-    if len(set(names)) != len(names):
-        raise OptionError("compare: duplicate run names in the plan")
-    records, todo = {}, []
-    for s in p.specs:
-        rec = store.load(s)
-        if rec is None:
-            todo.append(s)
-        else:
-            records[s.name] = rec
-    done_cost = sum(s.cost for s in p.specs if s.name in records)
-    if progress is not None:
-        progress(len(records), len(p.specs), done_cost, p.cost)
-    todo.sort(key=lambda s: (-_weight(s), s.name))
-    for spec, rec in executor.map_unordered(execute, todo):
-        store.save(spec, rec)
-        records[spec.name] = rec
-        done_cost += spec.cost
-        if progress is not None:
-            progress(len(records), len(p.specs), done_cost, p.cost)
-    return {n: records[n] for n in names}
+    from anmrehab.experiments.runs import run_plan
+
+    return run_plan(
+        p.specs,
+        executor,
+        p.store,
+        progress,
+        total=p.cost,
+        size=lambda s: s.cost,
+        fn=execute,
+        priority=lambda s: -_weight(s),
+    )
 
 
 def _weight(spec: CompareSpec) -> float:

@@ -23,7 +23,7 @@ from anmrehab.anm import ANMParams
 from anmrehab.atomic import atomic_write_json
 from anmrehab.errors import OptionError
 from anmrehab.experiments import adaptive, cross_task, perpetual, transfer
-from anmrehab.experiments.runs import RECORD_FORMAT, RunSpec, RunStore, run_specs
+from anmrehab.experiments.runs import RECORD_FORMAT, RunSpec, RunStore, run_plan
 from anmrehab.experiments.scales import Scale, get_scale
 
 __all__ = ["EXPERIMENTS", "Plan", "finish", "machine", "open_folder", "plan", "results", "run"]
@@ -174,21 +174,7 @@ def run(p: Plan, executor, progress=None) -> dict[str, dict]:
     ``progress(done, total, cycles_done, cycles_total)`` is called at the start and after each
     finished run.
     """
-    cyc = {s.name: s.cycles for s in p.specs}
-    seen: set[str] = set()
-    state = {"cycles": 0}
-
-    def on(done, total, spec):
-        if spec is None:
-            store = p.store
-            state["cycles"] = sum(s.cycles for s in p.specs if store.path(s).is_file())
-        elif spec.name not in seen:
-            seen.add(spec.name)
-            state["cycles"] += cyc[spec.name]
-        if progress is not None:
-            progress(done, total, state["cycles"], p.cycles)
-
-    return run_specs(p.specs, executor, p.store, on)
+    return run_plan(p.specs, executor, p.store, progress, total=p.cycles)
 
 
 def results(p: Plan, records: dict) -> list:

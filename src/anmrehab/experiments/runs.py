@@ -300,8 +300,11 @@ def run_specs(
     progress: Callable[[int, int, RunSpec | None], None] | None = None,
     *,
     fn: Callable | None = None,
+    priority: Callable | None = None,
 ) -> dict[str, dict]:
     """Execute every spec not already in ``store``; return ``{spec.name: record}``.
+
+    Runs start in order of ``priority(spec)`` (default: longest first, ``-spec.cycles``).
 
     ``fn(spec) -> record`` runs one spec (default :func:`execute`); it must be a module-level
     function so process and Dask executors can send it. Specs need ``name`` and ``cycles``.
@@ -326,7 +329,7 @@ def run_specs(
     total = len(specs)
     if progress is not None:
         progress(len(records), total, None)
-    todo.sort(key=lambda s: (-s.cycles, s.name))
+    todo.sort(key=lambda s: (-s.cycles if priority is None else priority(s), s.name))
     for spec, rec in executor.map_unordered(execute if fn is None else fn, todo):
         if store is not None:
             store.save(spec, rec)
@@ -334,6 +337,39 @@ def run_specs(
         if progress is not None:
             progress(len(records), total, spec)
     return {n: records[n] for n in names}
+
+
+def run_plan(
+    specs,
+    executor,
+    store: RunStore,
+    progress: Callable[[int, int, int, int], None] | None = None,
+    *,
+    total: int,
+    size: Callable | None = None,
+    fn: Callable | None = None,
+    priority: Callable | None = None,
+) -> dict[str, dict]:
+    """:func:`run_specs`, reporting ``progress(done, n, units_done, total)`` in work units.
+
+    A spec's units are ``size(spec)`` (default its cycles); the runs already recorded in
+    ``store`` count as done from the start.
+    """
+    specs = list(specs)
+    size = (lambda s: s.cycles) if size is None else size
+    seen: set[str] = set()
+    state = {"units": 0}
+
+    def on(done, n, spec):
+        if spec is None:
+            state["units"] = sum(size(s) for s in specs if store.path(s).is_file())
+        elif spec.name not in seen:
+            seen.add(spec.name)
+            state["units"] += size(spec)
+        if progress is not None:
+            progress(done, n, state["units"], total)
+
+    return run_specs(specs, executor, store, on, fn=fn, priority=priority)
 
 
 def stage_history(stage_record: dict) -> np.ndarray:

@@ -26,7 +26,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from anmrehab.experiments.common import ExperimentResult, band, paper_frame, rate, summarise
+from anmrehab.experiments.common import (
+    ExperimentResult,
+    band,
+    paper_frame,
+    rate,
+    summarise,
+    transfer_columns,
+)
 from anmrehab.experiments.runs import at_cycle, stage_history
 from anmrehab.experiments.toronto import TorontoData, TorontoScale, TStage, make_spec
 from anmrehab.metrics import dtw
@@ -182,18 +189,7 @@ def per_seed(records: dict, data: TorontoData, scale: TorontoScale, seeds: list[
                             "representative": rep,
                             "subject": m,
                             "seed": s,
-                            "without_1": w1,
-                            "carry_over": br["carry_over"],
-                            "with_1": br["first"],
-                            "rate_1": rate(w1, br["first"]),
-                            "without_n": wn,
-                            "with_n": br["final"],
-                            "rate_n": rate(wn, br["final"]),
-                            "scratch_total": wt,
-                            "rate_total": rate(wt, br["final"]),
-                            "wins_1": bool(br["first"] < w1),
-                            "wins_n": bool(br["final"] < wn),
-                            "wins_total": bool(br["final"] < wt),
+                            **transfer_columns(w1, wn, wt, br),
                             "best_constant": br["best_constant"],
                             "with_n_over_constant": br["final"] / br["best_constant"],
                             "target_distance": float(dtw(td.normal[rep], td.normal[m])),

@@ -24,14 +24,13 @@ from anmrehab.atomic import atomic_write_json, atomic_write_text
 from anmrehab.errors import OptionError
 from anmrehab.experiments import reproduce as world_reproduce
 from anmrehab.experiments import toronto_adaptive, toronto_progressive
-from anmrehab.experiments.runs import RECORD_FORMAT, RunStore
+from anmrehab.experiments.runs import RECORD_FORMAT, RunStore, run_plan
 from anmrehab.experiments.toronto import (
     TorontoData,
     TorontoScale,
     TorontoSpec,
     banner,
     get_scale,
-    run_specs,
 )
 from anmrehab.report.figures import draw
 from anmrehab.report.tables import to_csv, to_markdown
@@ -118,21 +117,9 @@ def open_folder(p: TorontoPlan, *, executor: str = "") -> dict:
 def run(p: TorontoPlan, executor, progress=None) -> dict[str, dict]:
     """Execute every run not yet recorded; ``progress(done, total, cycles_done, cycles_total)``
     after each."""
-    cyc = {s.name: s.cycles for s in p.specs}
-    seen: set[str] = set()
-    state = {"cycles": 0}
+    from anmrehab.experiments.toronto import execute
 
-    def on(done, total, spec):
-        if spec is None:
-            store = p.store
-            state["cycles"] = sum(s.cycles for s in p.specs if store.path(s).is_file())
-        elif spec.name not in seen:
-            seen.add(spec.name)
-            state["cycles"] += cyc[spec.name]
-        if progress is not None:
-            progress(done, total, state["cycles"], p.cycles)
-
-    return run_specs(p.specs, executor, p.store, on)
+    return run_plan(p.specs, executor, p.store, progress, total=p.cycles, fn=execute)
 
 
 def results(p: TorontoPlan, records: dict) -> list:

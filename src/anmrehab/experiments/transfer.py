@@ -28,9 +28,9 @@ from anmrehab.experiments.common import (
     band,
     history,
     paper_frame,
-    rate,
     record_of,
     summarise,
+    transfer_columns,
 )
 from anmrehab.experiments.runs import RunSpec, Stage
 from anmrehab.experiments.scales import Scale
@@ -111,18 +111,7 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
                     "seed": s,
                     "source_final": src["final"],
                     "best_constant": st["best_constant"],
-                    "without_1": w1,
-                    "carry_over": st["carry_over"],
-                    "with_1": st["first"],
-                    "rate_1": rate(w1, st["first"]),
-                    "without_n": wn,
-                    "with_n": st["final"],
-                    "rate_n": rate(wn, st["final"]),
-                    "scratch_total": wt,
-                    "rate_total": rate(wt, st["final"]),
-                    "wins_1": bool(st["first"] < w1),
-                    "wins_n": bool(st["final"] < wn),
-                    "wins_total": bool(st["final"] < wt),
+                    **transfer_columns(w1, wn, wt, st),
                     "with_n_over_constant": st["final"] / st["best_constant"],
                 }
             )

@@ -125,3 +125,11 @@ def test_bad_arguments(toy_task):
         ANM(toy_task, ANMParams(neurons_per_subnet=6), seed=-1)
     with pytest.raises(OptionError, match="did you mean"):
         ANMParams(silent="rests")
+
+
+def test_reference_block_sets_the_share_of_reference_cycles():
+    assert [level_of(c, 3, 1) for c in range(8)] == ["cytoskeletal"] * 3 + ["reference"] + [
+        "cytoskeletal"
+    ] * 3 + ["reference"]
+    assert {level_of(c, 4, 0) for c in range(50)} == {"cytoskeletal"}
+    assert [level_of(c, 2) for c in range(5)] == [level_of(c, 2, 2) for c in range(5)]

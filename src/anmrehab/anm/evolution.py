@@ -14,7 +14,8 @@ A **cycle** at the active level does: evaluate, copy the best, mutate.
 - *Reference cycle*: evaluate every high-level neuron's mask on the elite; a strictly better
   mask becomes the best; copy it to every high-level neuron and mutate all copies but one.
 
-Levels alternate in blocks of ``params.block`` cycles, cytoskeletal first. The elite is never
+Levels alternate: ``params.block`` cytoskeletal cycles, then ``params.reference_block``
+reference cycles, and so on. The elite is never
 lost, so the best fitness never rises from one cycle to the next.
 """
 
@@ -64,9 +65,11 @@ class ANMState:
     carry_over: list[tuple[int, float]] = field(default_factory=list)  # (cycle, DTW) per switch
 
 
-def level_of(cycle: int, block: int) -> str:
-    """The level that learns in ``cycle`` (0-based): blocks of ``block``, cytoskeletal first."""
-    return CYTOSKELETAL if (cycle // block) % 2 == 0 else REFERENCE
+def level_of(cycle: int, block: int, reference_block: int | None = None) -> str:
+    """The level that learns in ``cycle`` (0-based): ``block`` cytoskeletal cycles, then
+    ``reference_block`` reference cycles (``block`` when None), and so on."""
+    ref = block if reference_block is None else reference_block
+    return CYTOSKELETAL if cycle % (block + ref) < block else REFERENCE
 
 
 class ANM:
@@ -219,7 +222,7 @@ class ANM:
     @property
     def level(self) -> str:
         """The level the next cycle will run at."""
-        return level_of(self.state.cycle, self.params.block)
+        return level_of(self.state.cycle, self.params.block, self.params.reference_block)
 
     def step(self) -> float:
         """Run one cycle at the active level; return the best fitness after it."""

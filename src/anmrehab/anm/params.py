@@ -19,7 +19,12 @@ from dataclasses import dataclass, field, fields
 
 from anmrehab.errors import OptionError
 
-__all__ = ["ANMParams", "params_markdown"]
+__all__ = ["LEGACY", "ANMParams", "params_markdown"]
+
+
+#: Fields added after the first release, with the value that reproduces what a stored dict
+#: written without them meant (before ``decode`` existed, every run decoded by index).
+LEGACY = {"decode": "index", "n_controls": 8, "control_interp": "linear"}
 
 
 def _p(default, source: str, doc: str, **kw):
@@ -69,6 +74,25 @@ class ANMParams:
         "'paper': Eq. 1/2 constants as printed.",
         choices=("task", "paper"),
     )
+    decode: str = _p(
+        "index",
+        "default",
+        "How a group's m interval values become n_out samples: 'index' (spread by index), "
+        "'controls' (index-resampled, averaged into n_controls cells, interpolated back) or "
+        "'time' (time-aligned: cell i takes the intervals whose midpoints fall near knot i of "
+        "the window; empty cells interpolated). See docs/anm.md, Decoding.",
+        choices=("index", "controls", "time"),
+    )
+    n_controls: int = _p(
+        8, "default", "Control points per output group for decode='controls' or 'time'."
+    )
+    control_interp: str = _p(
+        "linear",
+        "default",
+        "Control points → samples for decode='controls'/'time': 'linear', or 'smooth' (a "
+        "natural cubic spline, clipped to the output range).",
+        choices=("linear", "smooth"),
+    )
     silent: str = _p(
         "rest",
         "default",
@@ -84,7 +108,13 @@ class ANMParams:
         "worse over 200 paired runs (docs/deviations.md).",
     )
     p_mask_flip: float = _p(1 / 32, "default", "Chance each mask bit flips (at least one flips).")
-    block: int = _p(16, "default", "Cycles per level before switching (cytoskeletal first).")
+    block: int = _p(16, "default", "Cytoskeletal cycles per block (the level that learns first).")
+    reference_block: int | None = _p(
+        None,
+        "default",
+        "Reference cycles after each cytoskeletal block; None: as many as `block`; 0: the "
+        "masks never learn.",
+    )
     initial_mask: str = _p(
         "ones",
         "default",
@@ -114,6 +144,8 @@ class ANMParams:
             "delta_max",
             "block",
         ]
+        if int(self.n_controls) < 2:
+            raise OptionError(f"ANMParams.n_controls must be ≥ 2, got {self.n_controls}")
         for name in ints:
             if int(getattr(self, name)) < 1:
                 raise OptionError(f"ANMParams.{name} must be ≥ 1, got {getattr(self, name)}")
@@ -139,6 +171,10 @@ class ANMParams:
             raise OptionError(f"ANMParams.thresholds must each be ≥ 1, got {self.thresholds}")
         if min(self.energies) < 0:
             raise OptionError(f"ANMParams.energies must each be ≥ 0, got {self.energies}")
+        if self.reference_block is not None and int(self.reference_block) < 0:
+            raise OptionError(
+                f"ANMParams.reference_block must be ≥ 0 or None, got {self.reference_block}"
+            )
         for name in ("refractory_site", "refractory_neuron", "tail_steps"):
             if int(getattr(self, name)) < 0:
                 raise OptionError(f"ANMParams.{name} must be ≥ 0, got {getattr(self, name)}")
@@ -168,11 +204,17 @@ class ANMParams:
 
     @classmethod
     def from_dict(cls, d: dict) -> ANMParams:
+        """The parameters of a stored dict (a checkpoint's, a run record's).
+
+        A field that the dict lacks was added after it was written: it takes the value that
+        reproduces what the writer did (:data:`LEGACY`), not today's default.
+        """
         names = {f.name for f in fields(cls)}
         unknown = set(d) - names
         if unknown:
             raise OptionError(f"ANMParams: unknown field(s) {sorted(unknown)}")
-        kw = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()}
+        kw = {k: v for k, v in LEGACY.items() if k not in d}
+        kw.update({k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()})
         return cls(**kw)
 
     def digest(self) -> str:

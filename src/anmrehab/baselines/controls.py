@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from anmrehab.anm.decoding import interpolation_matrix as anm_interpolation_matrix
 from anmrehab.errors import OptionError
 
 __all__ = ["DEFAULT_CONTROLS", "check_controls", "decode_controls", "interpolation_matrix"]
@@ -32,16 +33,9 @@ def check_controls(k) -> int:
 
 
 def interpolation_matrix(n_controls: int, n_out: int) -> np.ndarray:
-    """(K, n_out) weights W with ``sequence = u @ W`` for control values ``u`` (…, K)."""
-    k = check_controls(n_controls)
-    pos = np.linspace(0.0, k - 1, int(n_out))
-    w = np.zeros((k, int(n_out)))
-    i0 = np.minimum(np.floor(pos).astype(np.int64), k - 2)
-    frac = pos - i0
-    cols = np.arange(int(n_out))
-    w[i0, cols] = 1.0 - frac
-    w[i0 + 1, cols] = frac
-    return w
+    """(K, n_out) weights W with ``sequence = u @ W`` for control values ``u`` (…, K): the
+    same linear interpolation the ANM's ``decode="controls"``/``"time"`` use."""
+    return anm_interpolation_matrix(check_controls(n_controls), int(n_out))
 
 
 def decode_controls(u: np.ndarray, bounds: np.ndarray, weights: np.ndarray) -> np.ndarray:

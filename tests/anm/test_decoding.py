@@ -138,9 +138,7 @@ def test_kernel_matches_reference_on_random_rasters(decode, interp):
             silent=("rest", "top")[trial % 2],
             output_range=("task", "paper")[(trial // 2) % 2],
         )
-        raster = (rng.random((9, int(rng.integers(1, 90)))) < rng.uniform(0, 0.2)).astype(
-            np.uint8
-        )
+        raster = (rng.random((9, int(rng.integers(1, 90)))) < rng.uniform(0, 0.2)).astype(np.uint8)
         mask = rng.random(9) < 0.7
         n_out = int(rng.integers(2, 40))
         ref = decode_reference(raster, mask, n_out, p, EQ2, bounds, np.zeros(3))

@@ -12,6 +12,7 @@ The decoding of spike trains into output sequences (Eq. 1, Eq. 2) is in
 from __future__ import annotations
 
 import numpy as np
+
 from anmrehab.anm.decoding import Decoder, decode_reference, decode_subnet, spike_times
 from anmrehab.errors import ShapeError
 

@@ -225,8 +225,7 @@ class IKResult:
         return float(self.residual.max()) if self.residual.size else 0.0
 
 
-def _starts() -> np.ndarray:
-    lo, hi = joints.LIMITS_DEG[:_N_IK].T
+def _starts(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     fixed = [
         joints.REST_DEG[:_N_IK],
         [0.0, 0.0, 0.0, 45.0, 60.0],
@@ -240,7 +239,7 @@ def _starts() -> np.ndarray:
     return np.clip(np.asarray(fixed, dtype=np.float64), lo, hi)
 
 
-_STARTS = _starts()
+_LO, _HI = (np.array(a) for a in joints.LIMITS_DEG[:_N_IK].T)
 _H = 1e-4  # deg, central-difference step of the Jacobian
 
 
@@ -260,10 +259,11 @@ def _tip_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return tips[0], ((tips[1 : _N_IK + 1] - tips[_N_IK + 1 :]) / (2 * _H)).T
 
 
-def _newton(target: np.ndarray, x0: np.ndarray, iters: int = 60) -> tuple[np.ndarray, float]:
+def _newton(
+    target: np.ndarray, x0: np.ndarray, lo: np.ndarray, hi: np.ndarray, iters: int = 60
+) -> tuple[np.ndarray, float]:
     """The fast path: damped Gauss–Newton (minimum-norm steps, so the redundant angles move as
     little as they can), clipped to the limits, with joints held at a limit they push against."""
-    lo, hi = joints.LIMITS_DEG[:_N_IK].T
     q = np.clip(np.asarray(x0, dtype=np.float64), lo, hi)
     free = np.ones(_N_IK, bool)
     r = np.inf
@@ -288,11 +288,12 @@ def _newton(target: np.ndarray, x0: np.ndarray, iters: int = 60) -> tuple[np.nda
     return q, float(np.linalg.norm(target - tip))
 
 
-def _solve_one(target: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, float]:
+def _solve_one(
+    target: np.ndarray, x0: np.ndarray, lo: np.ndarray, hi: np.ndarray
+) -> tuple[np.ndarray, float]:
     """Bounded least squares from ``x0`` (the robust path)."""
     from scipy.optimize import least_squares
 
-    lo, hi = joints.LIMITS_DEG[:_N_IK].T
 
     def fun(q):
         return fingertip_batch(_full(q)[None])[0] - target
@@ -316,15 +317,24 @@ def _solve_one(target: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, float]:
     return q, float(np.linalg.norm(fun(q)))
 
 
-def solve_ik(points, *, tol: float = 1e-5, q0=None) -> IKResult:
+def solve_ik(points, *, tol: float = 1e-5, q0=None, limits_deg=None) -> IKResult:
     """Joint angles that put our fingertip on each of ``points`` (N, 3), in the arm's frame.
 
     ``tol`` (m) is how close counts as reached; ``q0`` (5,) optionally seeds the first point.
+    ``limits_deg`` (5, 2), ``[lower, upper]`` per IK joint in degrees, narrows the search to a
+    range inside the joint limits (a patient's range of motion); default: the joint limits.
     See the module doc for the method.
     """
     pts = validate_points(points, name="inverse-kinematics targets", min_points=1)
     if not (np.isfinite(tol) and tol > 0):
         raise OptionError(f"tol must be > 0 m, got {tol!r}")
+    lo, hi = _LO, _HI
+    if limits_deg is not None:
+        lim = np.asarray(limits_deg, dtype=np.float64)
+        if lim.shape != (_N_IK, 2) or not np.all(lim[:, 0] <= lim[:, 1]):
+            raise OptionError(f"limits_deg must be ({_N_IK}, 2) [lower, upper] pairs, got {lim}")
+        lo, hi = np.maximum(lim[:, 0], _LO), np.minimum(lim[:, 1], _HI)
+    starts = _starts(lo, hi)
     n = pts.shape[0]
     Q = np.empty((n, _N_IK))
     res = np.empty(n)
@@ -332,14 +342,14 @@ def solve_ik(points, *, tol: float = 1e-5, q0=None) -> IKResult:
     for j in range(n):
         cands = []
         if prev is not None:
-            cands.append(_newton(pts[j], prev))
+            cands.append(_newton(pts[j], prev, lo, hi))
             if cands[0][1] > tol:
-                cands.append(_solve_one(pts[j], prev))
+                cands.append(_solve_one(pts[j], prev, lo, hi))
         if prev is None or min(c[1] for c in cands) > tol:
-            fast = [_newton(pts[j], s) for s in _STARTS]
+            fast = [_newton(pts[j], s, lo, hi) for s in starts]
             cands += fast
             if min(c[1] for c in fast) > tol:
-                cands += [_solve_one(pts[j], s) for s in _STARTS]
+                cands += [_solve_one(pts[j], s, lo, hi) for s in starts]
         ref = prev if prev is not None else joints.REST_DEG[:_N_IK]
         good = [c for c in cands if c[1] <= tol]
         if good:

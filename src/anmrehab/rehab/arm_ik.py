@@ -294,7 +294,6 @@ def _solve_one(
     """Bounded least squares from ``x0`` (the robust path)."""
     from scipy.optimize import least_squares
 
-
     def fun(q):
         return fingertip_batch(_full(q)[None])[0] - target
 

@@ -21,7 +21,6 @@ Clusters are numbered 1, 2, … in the order their first member appears (H01 fir
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,7 +30,6 @@ import pandas as pd
 from scipy.cluster.hierarchy import fcluster, linkage
 from scipy.spatial.distance import squareform
 
-from anmrehab.atomic import atomic_write_bytes
 from anmrehab.data.trajectory import Trajectory
 from anmrehab.data.trsp import (
     MOVEMENTS,
@@ -43,6 +41,7 @@ from anmrehab.data.trsp import (
     normalise_side,
 )
 from anmrehab.errors import DatasetError, OptionError
+from anmrehab.report.trsp_figures import dendrogram_figure
 
 __all__ = [
     "LINKAGES",
@@ -319,38 +318,5 @@ def cluster_healthy(
 
 
 def plot_dendrogram(result: ClusterResult, path, *, title: str | None = None) -> Path:
-    """Draw the dendrogram of ``result`` as a PNG (matplotlib Agg, no global state)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    from scipy.cluster.hierarchy import dendrogram
-
-    fig = Figure(figsize=(7.0, 4.2), dpi=110)
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
-    cut = result.cut_height
-    dendrogram(
-        result.linkage,
-        labels=list(result.subjects),
-        color_threshold=cut,
-        above_threshold_color="0.55",
-        ax=ax,
-    )
-    ax.axhline(cut, color="0.3", lw=0.8, ls="--")
-    reps = set(result.representatives.values())
-    for tick in ax.get_xticklabels():
-        if tick.get_text() in reps:
-            tick.set_fontweight("bold")
-    unit = "m" if result.metric == "euclidean" else "DTW"
-    ax.set_ylabel(f"{result.metric} distance ({unit}), {result.method} linkage")
-    default = (
-        f"{result.task}: healthy central trajectories, k = {result.k} "
-        f"({result.k_chosen_by}); bold = representative"
-    )
-    text = title or default
-    if result.synthetic:
-        text = "SYNTHETIC DATA — " + text
-    ax.set_title(text, fontsize=9, color="firebrick" if result.synthetic else "black")
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    return atomic_write_bytes(path, buf.getvalue())
+    """The dendrogram of ``result`` (:func:`anmrehab.report.trsp_figures.dendrogram_figure`)."""
+    return dendrogram_figure(result, path, title=title)

@@ -159,8 +159,7 @@ def parse_quantity(value, kind: str, where: str) -> float:
         m = _NUMBER.match(value)
         if not m:
             raise LimitsError(
-                f"{where}: {value!r} is not a number with a unit, e.g. "
-                f"'30 {_CANONICAL[kind]}'"
+                f"{where}: {value!r} is not a number with a unit, e.g. '30 {_CANONICAL[kind]}'"
             )
         v, unit = float(m.group(1)), m.group(2)
         if unit:
@@ -336,7 +335,8 @@ def _read(path: Path) -> dict:
     if data is None:
         data = {}
     if not isinstance(data, dict):
-        raise LimitsError(f"--limits {path}: the file must hold a table of keys ({', '.join(_TOP)})")
+        keys = ", ".join(_TOP)
+        raise LimitsError(f"--limits {path}: the file must hold a table of keys ({keys})")
     return data
 
 
@@ -385,7 +385,8 @@ def load_limits(path, base: Limits | None = None) -> Limits:
             v[i] = _positive(q, f"{where}.max_speed", "deg/s")
             src[f"max_speed.{n}"] = str(path)
         if "max_acceleration" in spec:
-            q = parse_quantity(spec["max_acceleration"], "acceleration", f"{where}.max_acceleration")
+            key = f"{where}.max_acceleration"
+            q = parse_quantity(spec["max_acceleration"], "acceleration", key)
             a[i] = _positive(q, f"{where}.max_acceleration", "deg/s^2")
             src[f"max_acceleration.{n}"] = str(path)
     ws = data.get("workspace", {})

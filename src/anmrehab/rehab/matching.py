@@ -24,7 +24,6 @@ two patients sharing no column get the largest distance seen. Linkage is average
 
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -33,7 +32,6 @@ import pandas as pd
 from scipy.cluster.hierarchy import linkage
 from scipy.spatial.distance import squareform
 
-from anmrehab.atomic import atomic_write_bytes
 from anmrehab.data.trsp import (
     N_POINTS,
     Dataset,
@@ -44,6 +42,7 @@ from anmrehab.data.trsp import (
 )
 from anmrehab.errors import DatasetError
 from anmrehab.rehab.clustering import _check_metric, trajectory_distance
+from anmrehab.report.trsp_figures import match_heatmap
 
 __all__ = ["MatchResult", "match_patients", "nan_euclidean", "plot_heatmap"]
 
@@ -192,68 +191,5 @@ def match_patients(
 
 
 def plot_heatmap(result: MatchResult, path, *, title: str | None = None) -> Path:
-    """Heat-map of the patients × healthy matrix, rows in dendrogram order with the dendrogram
-    at the left; missing cells grey and marked "–", each patient's nearest cell outlined."""
-    from matplotlib import colormaps
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    from matplotlib.patches import Rectangle
-    from scipy.cluster.hierarchy import dendrogram
-
-    order = result.row_order()
-    M = result.distances.loc[order]
-    cols = list(M.columns)
-    fig = Figure(figsize=(1.6 + 0.62 * len(cols), 1.4 + 0.42 * len(order)), dpi=110)
-    FigureCanvasAgg(fig)
-    grid = fig.add_gridspec(1, 3, width_ratios=[1.2, 0.62 * len(cols), 0.25], wspace=0.12)
-    ax_d, ax, ax_c = fig.add_subplot(grid[0]), fig.add_subplot(grid[1]), fig.add_subplot(grid[2])
-    if result.row_linkage is not None:
-        dendrogram(
-            result.row_linkage,
-            orientation="left",
-            ax=ax_d,
-            no_labels=True,
-            color_threshold=0,
-            above_threshold_color="0.4",
-        )
-        ax_d.set_ylim(10 * len(order), 0)  # leaf i sits at 10 i + 5, row i of the map
-    ax_d.axis("off")
-    vals = M.to_numpy(dtype=float)
-    masked = np.ma.masked_invalid(vals)
-    cmap = colormaps["viridis_r"].with_extremes(bad="0.85")
-    im = ax.imshow(masked, cmap=cmap, aspect="auto")
-    ax.set_xticks(range(len(cols)), cols, fontsize=8)
-    ax.set_yticks(range(len(order)), order, fontsize=8)
-    finite = vals[np.isfinite(vals)]
-    mid = float(np.median(finite)) if finite.size else 0.0
-    for i in range(vals.shape[0]):
-        for j in range(vals.shape[1]):
-            v = vals[i, j]
-            txt = "–" if np.isnan(v) else f"{v:.2f}"
-            ax.text(
-                j,
-                i,
-                txt,
-                ha="center",
-                va="center",
-                fontsize=6.5,
-                color="black" if np.isnan(v) or v > mid else "white",
-            )
-    nearest = result.nearest().set_index("patient")
-    for i, p in enumerate(order):
-        h = nearest.loc[p, "nearest"]
-        if h is not None and not (isinstance(h, float) and np.isnan(h)):
-            j = cols.index(h)
-            ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, lw=1.8, ec="red"))
-    fig.colorbar(im, cax=ax_c, label=f"{result.metric} distance")
-    default = (
-        f"{result.task}: patients vs healthy {result.compensation} ({result.metric}); "
-        f"red = nearest, grey = missing"
-    )
-    text = title or default
-    if result.synthetic:
-        text = "SYNTHETIC DATA — " + text
-    fig.suptitle(text, fontsize=9, color="firebrick" if result.synthetic else "black")
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", bbox_inches="tight")
-    return atomic_write_bytes(path, buf.getvalue())
+    """The heat map of ``result`` (:func:`anmrehab.report.trsp_figures.match_heatmap`)."""
+    return match_heatmap(result, path, title=title)

@@ -90,8 +90,15 @@ class Retimed:
     waypoint_times: np.ndarray  # (N,) s: when the retimed stage passes each waypoint
     original_times: np.ndarray  # (N,) s: the learned timing of the waypoints
     path: JointPath
+    trajectory: object  # the TOPP-RA trajectory: τ → (angles, s), its derivatives
     sample_period: float
     margin: float
+
+    def at(self, taus, order: int = 0) -> np.ndarray:
+        """The joint angles (order 0, deg), speeds (1, deg/s) or accelerations (2, deg/s²) of
+        the retimed trajectory at times ``taus`` (s, clipped to [0, duration])."""
+        t = np.clip(np.asarray(taus, dtype=np.float64), 0.0, self.duration)
+        return np.atleast_2d(self.trajectory(t, order))[:, :-1]
 
     @property
     def duration(self) -> float:
@@ -127,7 +134,9 @@ def _solve(path: JointPath, vmax, amax, grid) -> toppra.interpolator.AbstractGeo
         toppra.constraint.JointVelocityConstraint(np.column_stack([-v, v])),
         toppra.constraint.JointAccelerationConstraint(np.column_stack([-a, a])),
     ]
-    algo = toppra.algorithm.TOPPRA(cons, path, gridpoints=grid, parametrizer="ParametrizeConstAccel")
+    algo = toppra.algorithm.TOPPRA(
+        cons, path, gridpoints=grid, parametrizer="ParametrizeConstAccel"
+    )
     traj = algo.compute_trajectory(0.0, 0.0)
     if traj is None:
         raise RetimeError("TOPP-RA found no feasible parameterisation of the path")
@@ -181,6 +190,7 @@ def retime(
         waypoint_times=wt,
         original_times=s,
         path=path,
+        trajectory=traj,
         sample_period=float(sample_period),
         margin=float(margin),
     )

@@ -135,8 +135,11 @@ def _rom_violations(free: IKResult, rom: IKResult, limits: Limits, dt: float) ->
                 f"{excess[j]:.1f}° beyond the patient's range {_fmt_range(*lim[j])}; within "
                 f"the range the fingertip misses the path by {_dist(miss)}"
             )
-            what, value, limit, exc = name, float(q[j]), float(lim[j][int(q[j] > lim[j][1])]), (
-                float(excess[j])
+            what, value, limit, exc = (
+                name,
+                float(q[j]),
+                float(lim[j][int(q[j] > lim[j][1])]),
+                (float(excess[j])),
             )
         else:
             msg = (

@@ -117,9 +117,14 @@ class ArmRenderer:
         if self.scene.ngeom >= self.scene.maxgeom:
             return
         g = self.scene.geoms[self.scene.ngeom]
-        mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_SPHERE, np.array([radius, 0.0, 0.0]),
-                            np.asarray(pos, dtype=np.float64), np.eye(3).ravel(),
-                            np.asarray(rgba, dtype=np.float32))  # fmt: skip
+        mujoco.mjv_initGeom(
+            g,
+            mujoco.mjtGeom.mjGEOM_SPHERE,
+            np.array([radius, 0.0, 0.0]),
+            np.asarray(pos, dtype=np.float64),
+            np.eye(3).ravel(),
+            np.asarray(rgba, dtype=np.float32),
+        )
         self.scene.ngeom += 1
 
     def frame(self, q_deg, *, path=None, trail=None) -> np.ndarray:
@@ -128,8 +133,15 @@ class ArmRenderer:
         self._ctx.make_current()
         self.data.qpos[:] = np.deg2rad(np.asarray(q_deg, dtype=np.float64))
         mujoco.mj_kinematics(self.model, self.data)
-        mujoco.mjv_updateScene(self.model, self.data, self._opt, None, self.camera,
-                               mujoco.mjtCatBit.mjCAT_ALL, self.scene)  # fmt: skip
+        mujoco.mjv_updateScene(
+            self.model,
+            self.data,
+            self._opt,
+            None,
+            self.camera,
+            mujoco.mjtCatBit.mjCAT_ALL,
+            self.scene,
+        )
         for p in [] if path is None else path:
             self._sphere(p, 0.009, _PATH_RGBA)
         for p in [] if trail is None else trail:

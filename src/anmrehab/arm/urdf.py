@@ -90,8 +90,16 @@ def _inertial(link: ET.Element, model, body: str) -> None:
     ET.SubElement(el, "origin", xyz=_f(model.body_ipos[b]), rpy=_f(_rpy(R.reshape(3, 3))))
     ET.SubElement(el, "mass", value=f"{float(model.body_mass[b]):.12g}")
     i = model.body_inertia[b]
-    ET.SubElement(el, "inertia", ixx=f"{i[0]:.12g}", iyy=f"{i[1]:.12g}", izz=f"{i[2]:.12g}",
-                  ixy="0", ixz="0", iyz="0")  # fmt: skip
+    ET.SubElement(
+        el,
+        "inertia",
+        ixx=f"{i[0]:.12g}",
+        iyy=f"{i[1]:.12g}",
+        izz=f"{i[2]:.12g}",
+        ixy="0",
+        ixz="0",
+        iyz="0",
+    )
 
 
 def build_urdf(max_speed_deg_s=None, *, name: str = "anmrehab_right_arm") -> str:
@@ -116,9 +124,14 @@ def build_urdf(max_speed_deg_s=None, *, name: str = "anmrehab_right_arm") -> str
         ET.SubElement(joint, "child", link=child)
         ET.SubElement(joint, "origin", xyz=_f(j.offset), rpy="0 0 0")
         ET.SubElement(joint, "axis", xyz=_f(j.axis))
-        ET.SubElement(joint, "limit", lower=f"{math.radians(j.lower):.12g}",
-                      upper=f"{math.radians(j.upper):.12g}", effort=f"{NOMINAL_EFFORT:g}",
-                      velocity=f"{vel[i]:.12g}")  # fmt: skip
+        ET.SubElement(
+            joint,
+            "limit",
+            lower=f"{math.radians(j.lower):.12g}",
+            upper=f"{math.radians(j.upper):.12g}",
+            effort=f"{NOMINAL_EFFORT:g}",
+            velocity=f"{vel[i]:.12g}",
+        )
         if last_of_link:
             nxt = next((k for k in JOINTS[i + 1 :] if k.link != j.link), None)
             end = nxt.offset if nxt is not None else TIP_OFFSET

@@ -47,13 +47,15 @@ def joint_trajectory(retimed: Retimed) -> dict:
     rad = math.pi / 180.0
     pts = []
     for k, t in enumerate(retimed.times):
-        pts.append({
-            "positions": [float(x) for x in np.round(retimed.positions[k] * rad, 9)],
-            "velocities": [float(x) for x in np.round(retimed.velocities[k] * rad, 9)],
-            "accelerations": [float(x) for x in np.round(retimed.accelerations[k] * rad, 9)],
-            "effort": [],
-            "time_from_start": _duration(t),
-        })  # fmt: skip
+        pts.append(
+            {
+                "positions": [float(x) for x in np.round(retimed.positions[k] * rad, 9)],
+                "velocities": [float(x) for x in np.round(retimed.velocities[k] * rad, 9)],
+                "accelerations": [float(x) for x in np.round(retimed.accelerations[k] * rad, 9)],
+                "effort": [],
+                "time_from_start": _duration(t),
+            }
+        )
     return {
         "header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": BASE_FRAME},
         "joint_names": ros_joint_names(),

@@ -283,8 +283,12 @@ class Limits:
     def to_dict(self) -> dict:
         """JSON-ready: per joint its range, the arm's limits, speed and acceleration."""
         return {
-            "units": {"range": "deg", "max_speed": "deg/s", "max_acceleration": "deg/s^2",
-                      "workspace": "m, arm frame (x forward, y left, z up)"},
+            "units": {
+                "range": "deg",
+                "max_speed": "deg/s",
+                "max_acceleration": "deg/s^2",
+                "workspace": "m, arm frame (x forward, y left, z up)",
+            },
             "joints": {
                 n: {
                     "range": self.rom_deg[i].tolist(),
@@ -296,7 +300,7 @@ class Limits:
             },
             "workspace": {ax: self.workspace[:, k].tolist() for k, ax in enumerate(AXES)},
             "sources": dict(self.sources),
-        }  # fmt: skip
+        }
 
 
 def default_limits() -> Limits:
@@ -358,8 +362,11 @@ def load_limits(path, base: Limits | None = None) -> Limits:
         if key not in _TOP:
             raise _unknown(key, _TOP, here)
     if "max_speed" in data:
-        v[:] = _positive(parse_quantity(data["max_speed"], "speed", f"{here}: max_speed"),
-                         f"{here}: max_speed", "deg/s")  # fmt: skip
+        v[:] = _positive(
+            parse_quantity(data["max_speed"], "speed", f"{here}: max_speed"),
+            f"{here}: max_speed",
+            "deg/s",
+        )
         src["max_speed"] = str(path)
     if "max_acceleration" in data:
         q = parse_quantity(data["max_acceleration"], "acceleration", f"{here}: max_acceleration")

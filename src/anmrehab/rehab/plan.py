@@ -16,6 +16,17 @@
    our arm's frame (relative to the moving shoulder, rotated by the patient's body frame,
    mirrored for a left arm, scaled by arm lengths) and solved by inverse kinematics for motors
    1–4 and the elbow. Points out of reach are flagged with their distance, never dropped.
+5. **Safety** (:mod:`anmrehab.rehab.robot_stage`): the angles are kept inside the patient's
+   range of motion, retimed under the speed and acceleration limits
+   (:mod:`anmrehab.rehab.limits`, :mod:`anmrehab.rehab.retime`) and checked sample by sample;
+   a stage that cannot be made to fit is refused, and the others go on.
+6. **Replay** (:mod:`anmrehab.rehab.replay`): every accepted stage is played on the MuJoCo arm
+   in servo mode, and its tracking error and the joint speeds reached are recorded.
+
+Any learner of the baselines registry can learn the stages (``learner``, the ANM by default):
+the ANM learns each stage until the stop rule says so; another learner gets a fixed budget of
+fitness evaluations per stage (``stage_evals``), warm-starting each stage from its own end
+state as the ANM does.
 
 The stage's shoulder trajectory [default] is interpolated with the same weight as its target
 between the patient's shoulder (in the patient's trials) and the matched participant's (in
@@ -36,7 +47,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from anmrehab.anm import ANM, ANMParams
+from anmrehab.anm import ANM, ANMParams, make_rng
+from anmrehab.baselines import REGISTRY, History, learner_names, make_learner
+from anmrehab.baselines.base import LEARNER
 from anmrehab.data.trajectory import Trajectory
 from anmrehab.data.trsp import (
     Bounds,
@@ -51,9 +64,21 @@ from anmrehab.data.trsp import (
     normalise_subject,
 )
 from anmrehab.errors import DatasetError, OptionError
-from anmrehab.rehab.arm_ik import BodyFrame, IKResult, body_frame, joint_central, solve_ik
-from anmrehab.rehab.matching import match_patients
-from anmrehab.rehab.progressive import ProgressiveResult, StopRule, run_progressive
+from anmrehab.rehab.arm_ik import BodyFrame, IKResult, body_frame, joint_central
+from anmrehab.rehab.clustering import ClusterResult, cluster_movement
+from anmrehab.rehab.limits import Limits, default_limits
+from anmrehab.rehab.matching import MatchResult, match_patients
+from anmrehab.rehab.progressive import (
+    ProgressiveResult,
+    StageResult,
+    StopRule,
+    interpolate_stages,
+    run_progressive,
+    stage_names,
+    stage_weights,
+)
+from anmrehab.rehab.replay import ReplayResult, replay
+from anmrehab.rehab.robot_stage import RobotStage, make_robot_stage
 from anmrehab.tasks import CartesianTask
 
 __all__ = [
@@ -64,6 +89,7 @@ __all__ = [
     "PlanStage",
     "learner_bounds",
     "make_plan",
+    "plan_learners",
     "prepare_plan",
 ]
 
@@ -119,6 +145,8 @@ class PlanSource:
     synthetic: bool
     synthetic_info: dict | None = None
     root: str = ""
+    match: MatchResult | None = None  # the whole patients × healthy matrix (Table 20)
+    clusters: ClusterResult | None = None  # the healthy group's clustering (Fig. 12)
 
     @property
     def task(self) -> str:
@@ -213,6 +241,12 @@ def prepare_plan(
             f"to aim for"
         )
     healthy, dist = chosen
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", TRSPWarning)
+            clusters = cluster_movement(dataset, movement, side, metric=metric)
+    except DatasetError:
+        clusters = None  # fewer than 3 healthy participants: no dendrogram
     h_norm = dataset.find(subject=healthy, movement=movement, side=side, compensation=None)
     h_comp = dataset.find(subject=healthy, movement=movement, side=side, compensation=COMPENSATION)
     sname = f"Shoulder{'Left' if side == 'L' else 'Right'}"
@@ -238,23 +272,51 @@ def prepare_plan(
         synthetic=bool(dataset.synthetic),
         synthetic_info=dataset.synthetic_info if dataset.synthetic else None,
         root=str(dataset.root or ""),
+        match=match,
+        clusters=clusters,
     )
 
 
 @dataclass
 class PlanStage:
-    """One stage of the plan: what was learned, and the arm angles that follow it."""
+    """One stage of the plan: what was learned, the robot's version of it, and its replay."""
 
     name: str
     weight: float
-    dt: float  # s between points
-    result: object  # anmrehab.rehab.progressive.StageResult
+    dt: float  # s between points, as learned
+    result: StageResult
     shoulder: np.ndarray  # (N, 3) the stage's shoulder track (camera space)
-    ik: IKResult  # targets: the learned trajectory in the arm's frame
+    robot: RobotStage  # angles within the range, retimed, checked
+    replay: ReplayResult | None = None  # None when the stage was refused
+    target_arm: np.ndarray | None = None  # (N, 3) the stage's target in the arm's frame
+
+    @property
+    def ik(self) -> IKResult:
+        """The joint angles of the learned points (targets: the learned trajectory in the
+        arm's frame)."""
+        return self.robot.ik
+
+    @property
+    def accepted(self) -> bool:
+        return self.robot.accepted
 
     @property
     def times(self) -> np.ndarray:
+        """When each learned point is reached: the retimed clock, or the learned one for a
+        refused stage."""
+        if self.robot.retimed is not None:
+            return self.robot.retimed.waypoint_times
+        return self.learned_times
+
+    @property
+    def learned_times(self) -> np.ndarray:
         return np.arange(self.result.learned.shape[0]) * self.dt
+
+    @property
+    def path_error_cm(self) -> np.ndarray:
+        """(N,) distance between the learned path and the stage's target, point by point, cm
+        (the data's frame)."""
+        return 100 * np.linalg.norm(self.result.learned - self.result.target, axis=1)
 
 
 @dataclass
@@ -272,6 +334,100 @@ class Plan:
     progressive: ProgressiveResult
     wall_time_s: float
     settings: dict = field(default_factory=dict)
+    learner: str = "anm"
+    stage_evals: int | None = None  # the fixed budget of a learner other than the ANM
+    limits: Limits = field(default_factory=default_limits)
+    timings: dict = field(default_factory=dict)  # s, by step: learn, robot, replay, …
+
+    @property
+    def refused(self) -> list[PlanStage]:
+        return [ps for ps in self.stages if not ps.accepted]
+
+
+def plan_learners() -> list[str]:
+    """The learners a plan can use: every ``"learner"`` of the baselines registry."""
+    return learner_names(LEARNER)
+
+
+def _check_learner(name: str) -> None:
+    if name in plan_learners():
+        return
+    if name in REGISTRY:
+        raise OptionError(
+            f"--learner {name}: {name!r} is a bound (an oracle that reads the target), not a "
+            f"learner; learners: {', '.join(plan_learners())}"
+        )
+    make_learner(name)  # raises the registry's error, naming the closest learner
+
+
+def _learner_stages(
+    source: PlanSource,
+    name: str,
+    params: ANMParams,
+    *,
+    k: int,
+    stage_input: str,
+    budget: int,
+    warm: bool,
+    rng: np.random.Generator,
+    bounds: np.ndarray,
+) -> tuple[ProgressiveResult, dict | None]:
+    """Progressive stages with any registered learner at ``budget`` evaluations per stage, each
+    warm-started from the previous stage's end state (and stage 1 from the warm start)."""
+    if name in ("anm", "random", "ga"):
+        learner = make_learner(name, params=params)
+    else:
+        learner = make_learner(name)
+    prev: History | None = None
+    warm_info = None
+    if warm:
+        task = CartesianTask(
+            source.healthy_compensatory.points,
+            source.healthy_normal.points,
+            bounds,
+            name=f"warm start {source.healthy}",
+        )
+        prev = learner.run(task, budget, rng)
+        warm_info = {
+            "healthy": source.healthy,
+            "evaluations": prev.n_evals,
+            "cycles": None,
+            "first": float(prev.best[0]),
+            "final": prev.final,
+            "best_constant": float(task.best_constant_dtw()),
+            "wall_time_s": prev.wall_s,
+        }
+    targets = interpolate_stages(source.patient_movement.points, source.healthy_normal.points, k)
+    names, weights = stage_names(k), stage_weights(k)
+    stages: list[StageResult] = []
+    inp, inp_name = source.patient_movement.points, "compensatory"
+    for j, tgt in enumerate(targets):
+        if j > 0 and stage_input == "previous_output":
+            inp, inp_name = stages[-1].learned, f"{stages[-1].name} learned"
+        elif j > 0 and stage_input == "previous_target":
+            inp, inp_name = stages[-1].target, stages[-1].name
+        task = CartesianTask(inp, tgt, bounds, name=f"{source.patient}_{source.task}/{names[j]}")
+        h = learner.run(task, budget, rng, start=prev)
+        stages.append(
+            StageResult(
+                index=j,
+                name=names[j],
+                weight=float(weights[j]),
+                input_name=inp_name,
+                input=np.array(inp),
+                target=np.array(tgt),
+                learned=np.array(h.output),
+                start_cycle=0,
+                cycles=h.n_evals,
+                carry_over=h.carry_over,
+                history=h.best,
+                best_constant=float(task.best_constant_dtw()),
+                stopped="budget",
+                wall_time_s=h.wall_s,
+            )
+        )
+        prev = h
+    return ProgressiveResult(stages, None, k, stage_input), warm_info
 
 
 def make_plan(
@@ -287,11 +443,20 @@ def make_plan(
     warm_cycles: int = 800,
     ik_tol: float = 1e-5,
     callback: Callable[[ANM], object] | None = None,
+    learner: str = "anm",
+    stage_evals: int | None = None,
+    limits: Limits | None = None,
+    sample_period: float = 0.02,
+    replay_stages: bool = True,
 ) -> Plan:
-    """Learn the plan's stages and solve each for the arm's joint angles.
+    """Learn the plan's stages, make each safe for the robot, and replay it.
 
-    Stages learn until ``stop`` says they stopped improving, or ``cycles`` in total (one of the
-    two). ``k`` < 1 is refused: a plan with no intermediate stage is not progressive.
+    With the ANM (``learner="anm"``), stages learn until ``stop`` says they stopped improving,
+    or ``cycles`` in total (one of the two). Another learner gets ``stage_evals`` fitness
+    evaluations per stage and for the warm start (default: ``warm_cycles`` ANM cycles' worth).
+    ``limits`` (default :func:`~anmrehab.rehab.limits.default_limits`) are checked on every
+    stage; ``sample_period`` is the spacing of the retimed samples, s. ``k`` < 1 is refused: a
+    plan with no intermediate stage is not progressive.
     """
     if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 1:
         raise OptionError(
@@ -300,14 +465,55 @@ def make_plan(
         )
     if warm_start not in WARM_STARTS:
         raise OptionError(f"warm start {warm_start!r} is unknown; choose {', '.join(WARM_STARTS)}")
+    _check_learner(learner)
     if stop is None and cycles is None:
         stop = StopRule()
-    from anmrehab.anm import make_rng
-
+    limits = limits if limits is not None else default_limits()
     params = params if params is not None else ANMParams(neurons_per_subnet=33)
     rng = make_rng(int(seed))
     t0 = time.perf_counter()
     b = np.stack([source.bounds.lo, source.bounds.hi])
+    robot = {
+        "limits": limits,
+        "ik_tol": ik_tol,
+        "sample_period": sample_period,
+        "replay_stages": replay_stages,
+    }
+    common = {
+        "k": int(k),
+        "seed": int(seed),
+        "params": params,
+        "stage_input": stage_input,
+        "warm_start": warm_start,
+    }
+    if learner != "anm":
+        per_cycle = int(params.n_subnets)
+        budget = int(stage_evals) if stage_evals is not None else int(warm_cycles) * per_cycle
+        if budget < 1:
+            raise OptionError(f"--evals must be ≥ 1 fitness evaluation, got {stage_evals!r}")
+        prog, warm = _learner_stages(
+            source,
+            learner,
+            params,
+            k=int(k),
+            stage_input=stage_input,
+            budget=budget,
+            warm=warm_start == "healthy",
+            rng=rng,
+            bounds=b,
+        )
+        return _finish(
+            source,
+            prog,
+            warm,
+            t0,
+            robot,
+            **common,
+            stop=None,
+            cycles=None,
+            learner=learner,
+            stage_evals=budget,
+        )
     anm, warm = None, None
     if warm_start == "healthy":
         task = CartesianTask(
@@ -342,27 +548,59 @@ def make_plan(
         name=f"{source.patient}_{source.task}",
         callback=callback,
     )
+    return _finish(
+        source,
+        prog,
+        warm,
+        t0,
+        robot,
+        **common,
+        stop=stop if cycles is None else None,
+        cycles=cycles,
+        learner="anm",
+        stage_evals=None,
+    )
+
+
+def _finish(source, prog, warm, t0, robot: dict, **kw) -> Plan:
+    """The robot's side of every learned stage: angles within the range, retimed, checked,
+    replayed. A refused stage does not stop the others."""
+    learned_s = time.perf_counter() - t0
+    limits = robot["limits"]
     dt0, dt1 = source.patient_movement.dt, source.healthy_normal.dt
     stages = []
     prev_q = None
+    robot_s = replay_s = 0.0
     for st in prog.stages:
         w = st.weight
         shoulder = (1 - w) * source.patient_shoulder + w * source.healthy_shoulder
         arm_pts = source.frame.to_arm(st.learned, shoulder)
-        ik = solve_ik(arm_pts, tol=ik_tol, q0=prev_q)
-        prev_q = ik.angles[-1, :5]
-        stages.append(PlanStage(st.name, w, (1 - w) * dt0 + w * dt1, st, shoulder, ik))
+        dt = (1 - w) * dt0 + w * dt1
+        r0 = time.perf_counter()
+        rs = make_robot_stage(
+            arm_pts,
+            dt,
+            limits,
+            q0=prev_q,
+            tol=robot["ik_tol"],
+            sample_period=robot["sample_period"],
+        )
+        r1 = time.perf_counter()
+        rep = replay(rs.retimed) if rs.accepted and robot["replay_stages"] else None
+        robot_s += r1 - r0
+        replay_s += time.perf_counter() - r1
+        if rs.accepted:
+            prev_q = rs.ik.angles[-1, :5]
+        target_arm = source.frame.to_arm(st.target, shoulder)
+        stages.append(PlanStage(st.name, w, dt, st, shoulder, rs, rep, target_arm))
+    timings = {"learn_s": learned_s, "robot_s": robot_s, "replay_s": replay_s}
     return Plan(
         source=source,
-        k=int(k),
-        seed=int(seed),
-        params=params,
-        stage_input=stage_input,
-        warm_start=warm_start,
-        stop=stop if cycles is None else None,
-        cycles=cycles,
         warm=warm,
         stages=stages,
         progressive=prog,
         wall_time_s=time.perf_counter() - t0,
+        limits=limits,
+        timings=timings,
+        **kw,
     )

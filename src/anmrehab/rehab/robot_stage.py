@@ -147,8 +147,20 @@ def _rom_violations(free: IKResult, rom: IKResult, limits: Limits, dt: float) ->
                 f"path; the fingertip misses it by {_dist(miss)}"
             )
             what, value, limit, exc = "posture", miss, 0.0, miss
-        out.append(Violation("range_of_motion", what, k * dt, "learned", int(k + 1), value,
-                             limit, exc, "deg" if what != "posture" else "m", msg))  # fmt: skip
+        out.append(
+            Violation(
+                "range_of_motion",
+                what,
+                k * dt,
+                "learned",
+                int(k + 1),
+                value,
+                limit,
+                exc,
+                "deg" if what != "posture" else "m",
+                msg,
+            )
+        )
     return sorted(out, key=lambda v: -v.excess)  # the worst first
 
 
@@ -193,8 +205,11 @@ def _sample_violations(r: Retimed, tip: np.ndarray, limits: Limits) -> list[Viol
                 f"moves at {abs(arr[m, j]):.1f} {sym}, {exc[m, j]:.2f} {sym} over its limit "
                 f"{limit:g} {sym}"
             )
-        out.append(Violation(kind, name, t, "retimed", None, float(arr[m, j]), limit,
-                             float(exc[m, j]), unit, msg))  # fmt: skip
+        out.append(
+            Violation(
+                kind, name, t, "retimed", None, float(arr[m, j]), limit, float(exc[m, j]), unit, msg
+            )
+        )
     lo, hi = limits.workspace
     exc = np.maximum(lo - tip, tip - hi)
     if np.any(exc > 1e-9):
@@ -207,8 +222,20 @@ def _sample_violations(r: Retimed, tip: np.ndarray, limits: Limits) -> list[Viol
             f"the fingertip is at {AXES[k]} = {tip[m, k]:.3f} m, {_dist(exc[m, k])} "
             f"beyond the workspace's {side} {AXES[k]} = {limit:g} m"
         )
-        out.append(Violation("workspace", AXES[k], t, "retimed", None, float(tip[m, k]),
-                             limit, float(exc[m, k]), "m", msg))  # fmt: skip
+        out.append(
+            Violation(
+                "workspace",
+                AXES[k],
+                t,
+                "retimed",
+                None,
+                float(tip[m, k]),
+                limit,
+                float(exc[m, k]),
+                "m",
+                msg,
+            )
+        )
     return out
 
 
@@ -229,11 +256,21 @@ def _rest_violations(limits: Limits) -> list[Violation]:
         if not lo <= rest <= hi:
             name = joints.JOINT_NAMES[j]
             exc = max(lo - rest, rest - hi)
-            out.append(Violation(
-                "range_of_motion", name, 0.0, "learned", 1, rest, lo if rest < lo else hi, exc,
-                "deg", f"range of motion: the {name} is held at its rest {rest:g}°, {exc:g}° "
-                f"outside the patient's range {_fmt_range(lo, hi)}",
-            ))  # fmt: skip
+            out.append(
+                Violation(
+                    "range_of_motion",
+                    name,
+                    0.0,
+                    "learned",
+                    1,
+                    rest,
+                    lo if rest < lo else hi,
+                    exc,
+                    "deg",
+                    f"range of motion: the {name} is held at its rest {rest:g}°, {exc:g}° "
+                    f"outside the patient's range {_fmt_range(lo, hi)}",
+                )
+            )
     return out
 
 
@@ -279,11 +316,18 @@ def _retimed_stage(ik, free, limits, dt, margin, sample_period, n) -> RobotStage
     stage = None
     for rm in RETIME_MARGINS:
         try:
-            r = retime(ik.angles, dt, limits.max_speed, limits.max_acceleration,
-                       sample_period=sample_period, margin=rm)  # fmt: skip
+            r = retime(
+                ik.angles,
+                dt,
+                limits.max_speed,
+                limits.max_acceleration,
+                sample_period=sample_period,
+                margin=rm,
+            )
         except RetimeError as exc:
-            v = Violation("retiming", "path", 0.0, "learned", None, 0.0, 0.0, 0.0, "",
-                          f"retiming: {exc}")  # fmt: skip
+            v = Violation(
+                "retiming", "path", 0.0, "learned", None, 0.0, 0.0, 0.0, "", f"retiming: {exc}"
+            )
             return RobotStage(ik, free, None, None, [v], margin, n)
         tip = fingertip_batch(np.ascontiguousarray(r.positions))
         stage = RobotStage(ik, free, r, tip, _sample_violations(r, tip, limits), margin, n)

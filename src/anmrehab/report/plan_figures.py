@@ -1,0 +1,293 @@
+"""Figures of a rehabilitation plan: animations, joint plots, the filmstrip and the 3-D view.
+
+Every function takes arrays (no plan objects) and writes one file atomically, or returns a
+figure as JSON-ready data; nothing here computes the plan.
+
+- :func:`write_gif`: an animation from RGB frames (Pillow; an adaptive palette per frame).
+- :func:`joints_figure`: joint angles, speeds and accelerations against time for one stage,
+  as learned and as retimed, with the range of motion and the limits drawn in.
+- :func:`filmstrip`: a few frames of every stage side by side.
+- :func:`interactive_3d`: a Plotly figure of the fingertip paths of every stage against the
+  patient's and the healthy movement, with the arm's links and a stage/time slider.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+import plotly.graph_objects as go
+import plotly.io as pio
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from PIL import Image
+
+from anmrehab.atomic import atomic_write_bytes
+
+__all__ = ["filmstrip", "interactive_3d", "joints_figure", "write_gif"]
+
+_STAGE_COLOURS = ("#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
+
+
+def stage_colour(j: int) -> str:
+    return _STAGE_COLOURS[j % len(_STAGE_COLOURS)]
+
+
+def _png(fig: Figure, path) -> Path:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight")
+    return atomic_write_bytes(path, buf.getvalue())
+
+
+def write_gif(frames, path, fps: float) -> Path:
+    """An endlessly looping GIF of ``frames`` (RGB arrays) at ``fps`` frames per second."""
+    if not frames:
+        raise ValueError("write_gif: no frames")
+    images = [Image.fromarray(np.asarray(f, dtype=np.uint8)).quantize(colors=96) for f in frames]
+    buf = io.BytesIO()
+    images[0].save(
+        buf,
+        format="GIF",
+        save_all=True,
+        append_images=images[1:],
+        duration=max(20, round(1000 / fps)),
+        loop=0,
+        disposal=1,
+    )
+    return atomic_write_bytes(path, buf.getvalue())
+
+
+def joints_figure(
+    path,
+    *,
+    names,
+    learned_t,
+    learned_q,
+    t,
+    q,
+    v,
+    a,
+    rom,
+    max_speed,
+    max_acceleration,
+    replay_t=None,
+    replay_q=None,
+    title: str = "",
+    banner: str | None = None,
+) -> Path:
+    """Angles (deg), speeds (°/s) and accelerations (°/s²) of the joints ``names`` against time:
+    the learned timing (``learned_t``, ``learned_q``; grey, speeds by finite differences), the
+    retimed trajectory (``t``, ``q``, ``v``, ``a``) and, if given, the replay's angles. The
+    range of motion ``rom`` (J, 2) is shaded, the limits are dashed lines."""
+    J = len(names)
+    fig = Figure(figsize=(2.6 * J, 6.4), dpi=90)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(3, J, sharex="col", squeeze=False)
+    lt = np.asarray(learned_t)
+    lq = np.asarray(learned_q)
+    lv = np.gradient(lq, lt, axis=0) if lt.size > 1 else np.zeros_like(lq)
+    for j, name in enumerate(names):
+        ax = axes[0, j]
+        ax.axhspan(rom[j][0], rom[j][1], color="#2ca02c", alpha=0.10, lw=0)
+        for y in rom[j]:
+            ax.axhline(y, color="#2ca02c", lw=0.9, ls="--")
+        ax.plot(lt, lq[:, j], color="0.6", lw=1.0, label="as learned")
+        ax.plot(t, q[:, j], color="C0", lw=1.5, label="retimed")
+        if replay_q is not None:
+            ax.plot(replay_t, replay_q[:, j], color="C1", lw=0.9, ls=":", label="replayed")
+        ax.set_title(name, fontsize=9)
+        lo = min(float(q[:, j].min()), float(lq[:, j].min()), float(rom[j][0]))
+        hi = max(float(q[:, j].max()), float(lq[:, j].max()), float(rom[j][1]))
+        pad = 0.06 * max(hi - lo, 5.0)
+        ax.set_ylim(lo - pad, hi + pad)
+        ax = axes[1, j]
+        ax.plot(lt, lv[:, j], color="0.6", lw=1.0)
+        ax.plot(t, v[:, j], color="C0", lw=1.5)
+        for y in (-max_speed[j], max_speed[j]):
+            ax.axhline(y, color="#d62728", lw=0.9, ls="--")
+        ax = axes[2, j]
+        ax.plot(t, a[:, j], color="C0", lw=1.2)
+        for y in (-max_acceleration[j], max_acceleration[j]):
+            ax.axhline(y, color="#d62728", lw=0.9, ls="--")
+        axes[2, j].set_xlabel("time (s)", fontsize=8)
+        for ax in axes[:, j]:
+            ax.tick_params(labelsize=7)
+            ax.grid(alpha=0.25)
+    axes[0, 0].set_ylabel("angle (°)\nrange shaded", fontsize=8)
+    axes[1, 0].set_ylabel("speed (°/s)\nlimit dashed", fontsize=8)
+    axes[2, 0].set_ylabel("acceleration (°/s²)", fontsize=8)
+    axes[0, 0].legend(fontsize=7, loc="best")
+    text = title
+    if banner:
+        text = "SYNTHETIC DATA — " + text
+    fig.suptitle(text, fontsize=10, color="firebrick" if banner else "black")
+    fig.tight_layout()
+    return _png(fig, path)
+
+
+def filmstrip(rows, labels, path, *, times=None, banner: str | None = None) -> Path:
+    """A grid of frames: one row per stage (``rows``: lists of RGB arrays), labelled."""
+    n_rows = len(rows)
+    n_cols = max((len(r) for r in rows), default=1)
+    h, w = (np.asarray(rows[0][0]).shape[:2]) if rows and rows[0] else (300, 400)
+    scale = 2.3 / w
+    fig = Figure(figsize=(n_cols * w * scale, n_rows * h * scale + 0.5), dpi=110)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(n_rows, n_cols, squeeze=False)
+    for i, row in enumerate(rows):
+        for c in range(n_cols):
+            ax = axes[i, c]
+            ax.set_axis_off()
+            if c < len(row):
+                ax.imshow(row[c])
+                if times is not None:
+                    ax.set_title(f"t = {times[i][c]:.1f} s", fontsize=7)
+        axes[i, 0].text(
+            -0.04,
+            0.5,
+            labels[i],
+            transform=axes[i, 0].transAxes,
+            rotation=90,
+            ha="right",
+            va="center",
+            fontsize=8,
+        )
+    text = "the arm along each stage (retimed, replayed in MuJoCo)"
+    if banner:
+        text = "SYNTHETIC DATA — " + text
+    fig.suptitle(text, fontsize=9, color="firebrick" if banner else "black")
+    fig.tight_layout()
+    return _png(fig, path)
+
+
+def _line(points, name, colour, *, dash=None, width=4, visible=True, group=None, showlegend=True):
+    p = np.asarray(points)
+    return go.Scatter3d(
+        x=p[:, 0],
+        y=p[:, 1],
+        z=p[:, 2],
+        mode="lines",
+        name=name,
+        legendgroup=group,
+        line={"color": colour, "width": width, "dash": dash},
+        visible=visible,
+        showlegend=showlegend,
+    )
+
+
+def interactive_3d(
+    *,
+    patient,
+    healthy,
+    stages,
+    arm_frames,
+    title: str,
+) -> str:
+    """A Plotly figure in the arm's frame, as JSON text for ``Plotly.newPlot``.
+
+    ``patient`` and ``healthy``: (N, 3) the patient's and the healthy movement; ``stages``: one
+    dict per stage with ``label``, ``target`` (N, 3), ``fingertip`` (M, 3), ``refused``;
+    ``arm_frames``: ``(label, chain (9, 3))`` pairs, the arm's links at each slider step.
+    """
+    traces = [
+        _line(patient, "patient's movement", "#d62728", width=6),
+        _line(healthy, "healthy movement (goal)", "#000000", width=6),
+    ]
+    for j, st in enumerate(stages):
+        c = stage_colour(j)
+        group = f"s{j}"
+        traces.append(
+            _line(st["target"], f"{st['label']}: target", c, dash="dash", width=3, group=group)
+        )
+        if st.get("fingertip") is not None:
+            traces.append(
+                _line(
+                    st["fingertip"], f"{st['label']}: fingertip (retimed)", c, width=5, group=group
+                )
+            )
+    arm_index = len(traces)
+    first = np.asarray(arm_frames[0][1]) if arm_frames else np.zeros((2, 3))
+    traces.append(
+        go.Scatter3d(
+            x=first[:, 0],
+            y=first[:, 1],
+            z=first[:, 2],
+            mode="lines+markers",
+            name="arm",
+            line={"color": "#c98b5e", "width": 10},
+            marker={"size": 3, "color": "#6b4a2f"},
+        )
+    )
+    frames = [
+        go.Frame(
+            name=label,
+            data=[
+                go.Scatter3d(x=np.asarray(ch)[:, 0], y=np.asarray(ch)[:, 1], z=np.asarray(ch)[:, 2])
+            ],
+            traces=[arm_index],
+        )
+        for label, ch in arm_frames
+    ]
+    steps = [
+        {
+            "label": label,
+            "method": "animate",
+            "args": [
+                [label],
+                {
+                    "mode": "immediate",
+                    "frame": {"duration": 0, "redraw": True},
+                    "transition": {"duration": 0},
+                },
+            ],
+        }
+        for label, _ in arm_frames
+    ]
+    fig = go.Figure(data=traces, frames=frames)
+    fig.update_layout(
+        title={"text": title, "font": {"size": 14}},
+        height=640,
+        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+        legend={"x": 0.0, "y": 1.0, "font": {"size": 11}},
+        scene={
+            "xaxis_title": "x forward (m)",
+            "yaxis_title": "y left (m)",
+            "zaxis_title": "z up (m)",
+            "aspectmode": "data",
+            "camera": {"eye": {"x": 1.3, "y": -1.5, "z": 0.6}},
+        },
+        sliders=[
+            {
+                "active": 0,
+                "steps": steps,
+                "currentvalue": {"prefix": "arm at "},
+                "pad": {"t": 10},
+                "len": 0.95,
+            }
+        ],
+        updatemenus=[
+            {
+                "type": "buttons",
+                "showactive": False,
+                "x": 0.0,
+                "y": 0.0,
+                "xanchor": "right",
+                "buttons": [
+                    {
+                        "label": "▶",
+                        "method": "animate",
+                        "args": [
+                            None,
+                            {
+                                "frame": {"duration": 120, "redraw": True},
+                                "fromcurrent": True,
+                                "transition": {"duration": 0},
+                            },
+                        ],
+                    }
+                ],
+            }
+        ],
+    )
+    return pio.to_json(fig, validate=False, pretty=False)

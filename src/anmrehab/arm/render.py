@@ -41,7 +41,7 @@ def render_model_xml(width: int, height: int) -> str:
     extra = (
         f'  <visual><global offwidth="{width}" offheight="{height}"/>'
         '<headlight ambient="0.35 0.35 0.35" diffuse="0.55 0.55 0.55" specular="0.1 0.1 0.1"/>'
-        '<quality shadowsize="1024"/></visual>\n'
+        '<quality shadowsize="1024" offsamples="0"/></visual>\n'
         '  <asset><texture name="sky" type="skybox" builtin="gradient" rgb1="0.96 0.97 0.99" '
         'rgb2="0.78 0.82 0.88" width="32" height="32"/>'
         '<texture name="grid" type="2d" builtin="checker" rgb1="0.88 0.89 0.91" '
@@ -62,12 +62,16 @@ def render_model_xml(width: int, height: int) -> str:
 
 
 def _context_class():
-    """The GL context class: the one ``MUJOCO_GL`` chose, or EGL, then OSMesa, headless."""
-    chosen = os.environ.get("MUJOCO_GL", "").lower()
-    if chosen not in ("", "glfw") or os.environ.get("DISPLAY"):
-        return mujoco.GLContext
-    # mujoco was imported before MUJOCO_GL was set: pick a headless backend here (the
-    # backends are optional platform modules, hence imported only when needed)
+    """The GL context class: the one ``mujoco`` loaded (``MUJOCO_GL``), unless that is GLFW on
+    a Linux machine with no display (``mujoco`` was imported before ``MUJOCO_GL`` was set):
+    then EGL, or OSMesa."""
+    cls = getattr(mujoco, "GLContext", None)
+    headless = sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    )
+    if cls is not None and not (headless and cls.__module__.startswith("mujoco.glfw")):
+        return cls
+    # the headless backends are optional platform modules, hence imported only when needed
     try:
         from mujoco.egl import GLContext
     except Exception:  # pragma: no cover - depends on the machine's GL libraries

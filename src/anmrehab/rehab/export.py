@@ -66,4 +66,6 @@ def joint_trajectory(retimed: Retimed) -> dict:
 def to_yaml(message: dict, comment: str | None = None) -> str:
     """The message as YAML (block style, keys in message order), with an optional ``#`` line."""
     head = f"# {comment}\n" if comment else ""
-    return head + yaml.safe_dump(message, sort_keys=False, default_flow_style=None, width=100)
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml when PyYAML has it
+    text = yaml.dump(message, Dumper=dumper, sort_keys=False, default_flow_style=None, width=100)
+    return head + text

@@ -38,8 +38,8 @@ from anmrehab.report.trsp_figures import dendrogram_figure, match_heatmap
 __all__ = ["MAX_FRAMES", "write_media"]
 
 #: Frames per second of the animations, and the most frames one stage gets.
-FPS = 8.0
-MAX_FRAMES = 40
+FPS = 6.0
+MAX_FRAMES = 30
 #: Frames of each stage in the filmstrip, and slider steps per stage in the 3-D view.
 STRIP_FRAMES = 5
 SLIDER_STEPS = 12
@@ -255,7 +255,7 @@ def write_media(
     playable = [(j, ps) for j, ps in enumerate(plan.stages, start=1) if ps.replay is not None]
     if animations and playable:
         try:
-            with ArmRenderer() as renderer:
+            with ArmRenderer(320, 240) as renderer:
                 for j, ps in playable:
                     idx, fps = _frame_indices(ps)
                     frames = renderer.frames(
@@ -298,8 +298,8 @@ def _page(plan, rows, banner, command, gifs, joints_png, heat, dend, strip, file
         (
             f"All {len(rows)} stages passed the limit checks."
             if not n_ref
-            else f"{n_ref} of {len(rows)} stages were refused by the limit checks; nothing is exported "
-            "for them."
+            else f"{n_ref} of {len(rows)} stages were refused by the limit checks; nothing is "
+            "exported for them."
         ),
     ]
     if note:

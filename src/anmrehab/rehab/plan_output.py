@@ -476,7 +476,7 @@ def _markdown(
     for r in rows:
         if not r["accepted"]:
             out += [f"- **Stage {r['stage']} ({r['target']}) refused:** {r['refusal']}.", ""]
-    out += ["## Limits", ""] + _limits_md(plan) + [""]
+    out += ["## Limits", "", *_limits_md(plan), ""]
     bad = [r for r in rows if r["unreachable_points"]]
     out += [
         "## The arm",

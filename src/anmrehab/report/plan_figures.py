@@ -34,9 +34,9 @@ def stage_colour(j: int) -> str:
     return _STAGE_COLOURS[j % len(_STAGE_COLOURS)]
 
 
-def _png(fig: Figure, path) -> Path:
+def _png(fig: Figure, path, *, tight: bool = True) -> Path:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", bbox_inches="tight")
+    fig.savefig(buf, format="png", bbox_inches="tight" if tight else None)
     return atomic_write_bytes(path, buf.getvalue())
 
 
@@ -76,54 +76,65 @@ def joints_figure(
     title: str = "",
     banner: str | None = None,
 ) -> Path:
-    """Angles (deg), speeds (°/s) and accelerations (°/s²) of the joints ``names`` against time:
-    the learned timing (``learned_t``, ``learned_q``; grey, speeds by finite differences), the
-    retimed trajectory (``t``, ``q``, ``v``, ``a``) and, if given, the replay's angles. The
-    range of motion ``rom`` (J, 2) is shaded, the limits are dashed lines."""
+    """Joint angles (deg; one panel per joint in ``names``), speeds (°/s) and accelerations
+    (°/s²) against time: the learned timing (``learned_t``, ``learned_q``; grey, speeds by
+    finite differences), the retimed trajectory (``t``, ``q``, ``v``, ``a``) and, if given, the
+    replay's angles. The range of motion ``rom`` (J, 2) is shaded; the speed and acceleration
+    limits (J,) are dashed, in each joint's colour."""
     J = len(names)
-    fig = Figure(figsize=(2.6 * J, 6.4), dpi=90)
+    fig = Figure(figsize=(2.3 * J + 0.6, 5.4), dpi=80)
     FigureCanvasAgg(fig)
-    axes = fig.subplots(3, J, sharex="col", squeeze=False)
+    # a fixed layout: tight_layout costs more than drawing the axes
+    grid = fig.add_gridspec(2, 2 * J, left=0.06, right=0.99, bottom=0.09, top=0.88,
+                            wspace=0.9, hspace=0.32)  # fmt: skip
     lt = np.asarray(learned_t)
     lq = np.asarray(learned_q)
     lv = np.gradient(lq, lt, axis=0) if lt.size > 1 else np.zeros_like(lq)
+    colours = [f"C{j}" for j in range(J)]
     for j, name in enumerate(names):
-        ax = axes[0, j]
+        ax = fig.add_subplot(grid[0, 2 * j : 2 * j + 2])
         ax.axhspan(rom[j][0], rom[j][1], color="#2ca02c", alpha=0.10, lw=0)
         for y in rom[j]:
             ax.axhline(y, color="#2ca02c", lw=0.9, ls="--")
         ax.plot(lt, lq[:, j], color="0.6", lw=1.0, label="as learned")
-        ax.plot(t, q[:, j], color="C0", lw=1.5, label="retimed")
+        ax.plot(t, q[:, j], color=colours[j], lw=1.6, label="retimed")
         if replay_q is not None:
-            ax.plot(replay_t, replay_q[:, j], color="C1", lw=0.9, ls=":", label="replayed")
-        ax.set_title(name, fontsize=9)
+            ax.plot(replay_t, replay_q[:, j], color="k", lw=0.8, ls=":", label="replayed")
         lo = min(float(q[:, j].min()), float(lq[:, j].min()), float(rom[j][0]))
         hi = max(float(q[:, j].max()), float(lq[:, j].max()), float(rom[j][1]))
         pad = 0.06 * max(hi - lo, 5.0)
         ax.set_ylim(lo - pad, hi + pad)
-        ax = axes[1, j]
-        ax.plot(lt, lv[:, j], color="0.6", lw=1.0)
-        ax.plot(t, v[:, j], color="C0", lw=1.5)
-        for y in (-max_speed[j], max_speed[j]):
-            ax.axhline(y, color="#d62728", lw=0.9, ls="--")
-        ax = axes[2, j]
-        ax.plot(t, a[:, j], color="C0", lw=1.2)
+        ax.set_title(f"{name} (°)", fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.25)
+        if j == 0:
+            ax.set_ylabel("angle (°), range shaded", fontsize=8)
+            ax.legend(fontsize=6.5, loc="best")
+    half = J  # the speed panel takes the left half of the second row, accelerations the right
+    ax_v = fig.add_subplot(grid[1, :half])
+    ax_a = fig.add_subplot(grid[1, half:])
+    for j, name in enumerate(names):
+        ax_v.plot(lt, np.abs(lv[:, j]), color=colours[j], lw=0.8, alpha=0.35)
+        ax_v.plot(t, np.abs(v[:, j]), color=colours[j], lw=1.5, label=name)
+        ax_a.plot(t, a[:, j], color=colours[j], lw=1.1, label=name)
+    for j in range(J):
+        ax_v.axhline(max_speed[j], color=colours[j], lw=0.9, ls="--")
         for y in (-max_acceleration[j], max_acceleration[j]):
-            ax.axhline(y, color="#d62728", lw=0.9, ls="--")
-        axes[2, j].set_xlabel("time (s)", fontsize=8)
-        for ax in axes[:, j]:
-            ax.tick_params(labelsize=7)
-            ax.grid(alpha=0.25)
-    axes[0, 0].set_ylabel("angle (°)\nrange shaded", fontsize=8)
-    axes[1, 0].set_ylabel("speed (°/s)\nlimit dashed", fontsize=8)
-    axes[2, 0].set_ylabel("acceleration (°/s²)", fontsize=8)
-    axes[0, 0].legend(fontsize=7, loc="best")
+            ax_a.axhline(y, color=colours[j], lw=0.9, ls="--")
+    ax_v.set_ylabel("|speed| (°/s)", fontsize=8)
+    ax_v.set_title("speed: retimed (solid), as learned (faint), limit (dashed)", fontsize=8.5)
+    ax_a.set_ylabel("acceleration (°/s²)", fontsize=8)
+    ax_a.set_title("acceleration, retimed; limits dashed", fontsize=8.5)
+    ax_v.legend(fontsize=6.5, ncol=J, loc="upper right")
+    for ax in (ax_v, ax_a):
+        ax.set_xlabel("time (s)", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.25)
     text = title
     if banner:
         text = "SYNTHETIC DATA — " + text
     fig.suptitle(text, fontsize=10, color="firebrick" if banner else "black")
-    fig.tight_layout()
-    return _png(fig, path)
+    return _png(fig, path, tight=False)
 
 
 def filmstrip(rows, labels, path, *, times=None, banner: str | None = None) -> Path:

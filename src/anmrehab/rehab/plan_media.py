@@ -255,7 +255,7 @@ def write_media(
     playable = [(j, ps) for j, ps in enumerate(plan.stages, start=1) if ps.replay is not None]
     if animations and playable:
         try:
-            with ArmRenderer(320, 240) as renderer:
+            with ArmRenderer(400, 300) as renderer:
                 for j, ps in playable:
                     idx, fps = _frame_indices(ps)
                     frames = renderer.frames(
@@ -293,7 +293,9 @@ def _page(plan, rows, banner, command, gifs, joints_png, heat, dend, strip, file
     n_ref = sum(not r["accepted"] for r in rows)
     lead = [
         f"{src.patient}'s {src.movement} with the {src.side} arm, towards {src.healthy}'s "
-        f"normal movement in {len(rows)} stages, learned by the {plan.learner} learner "
+        f"normal movement in {len(rows)} stages, learned by "
+        + ("the ANM system" if plan.learner == "anm" else f"the {plan.learner} learner")
+        + f" "
         f"(seed {plan.seed}).",
         (
             f"All {len(rows)} stages passed the limit checks."

@@ -181,6 +181,12 @@ def retime(
     fine = np.linspace(0.0, T, max(2000, 50 * q.shape[0]))
     s_fine = np.maximum.accumulate(traj(fine)[:, -1])
     wt = np.interp(s, s_fine, fine)
+    for _ in range(4):  # Newton on s(τ) = s_k, from the interpolated guess
+        inner = wt[1:-1]
+        rate = traj(inner, 1)[:, -1]
+        ok = rate > 1e-9
+        inner[ok] -= (traj(inner[ok])[:, -1] - s[1:-1][ok]) / rate[ok]
+        wt[1:-1] = np.clip(inner, 0.0, T)
     wt[0], wt[-1] = 0.0, T
     return Retimed(
         times=ts,

@@ -291,22 +291,29 @@ def make_robot_stage(
     rest = _rest_violations(limits)
     if rest:
         return RobotStage(free, free, None, None, rest, None, n)
-    # a margin too wide for the path: fall back to the exact range (margin 0), once
-    last: RobotStage | None = None
+    # 1. the unconstrained posture may already lie inside the range (with the first margin)
+    inside = _narrowed(limits, MARGINS_DEG[0])
+    q5 = free.angles[:, :_N_IK]
+    if np.all((q5 >= inside[:, 0] - 1e-9) & (q5 <= inside[:, 1] + 1e-9)):
+        stage = _retimed_stage(free, free, limits, dt, MARGINS_DEG[0], sample_period, n)
+        if stage.accepted or not any(v.kind == "range_of_motion" for v in stage.violations):
+            return stage
+    # 2. can the range reach every point the arm reaches? If not, refuse
+    rom_ik = solve_ik(pts, tol=tol, q0=q0, limits_deg=limits.rom_deg[:_N_IK])
+    bad = _rom_violations(free, rom_ik, limits, dt)
+    if bad:
+        return RobotStage(free, free, None, None, bad, None, n)
+    # 3. postures inside the range, with growing margins while the spline overshoots it
+    last = None
     for margin in MARGINS_DEG:
         ik = solve_ik(pts, tol=tol, q0=q0, limits_deg=_narrowed(limits, margin))
         if np.any((ik.residual > free.residual + tol) & free.reachable):
-            rom_ik = solve_ik(pts, tol=tol, q0=q0, limits_deg=limits.rom_deg[:_N_IK])
-            bad = _rom_violations(free, rom_ik, limits, dt)
-            if bad:
-                return RobotStage(free, free, None, None, bad, None, n)
-            if last is None:
-                last = _retimed_stage(rom_ik, free, limits, dt, 0.0, sample_period, n)
-            break
+            break  # this margin is too wide for the path
         last = _retimed_stage(ik, free, limits, dt, margin, sample_period, n)
         if last.accepted or not any(v.kind == "range_of_motion" for v in last.violations):
-            break  # a wider margin helps only a spline that overshoots the range
-    assert last is not None
+            return last
+    if last is None:
+        last = _retimed_stage(rom_ik, free, limits, dt, 0.0, sample_period, n)
     return last
 
 

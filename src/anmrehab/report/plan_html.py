@@ -90,7 +90,7 @@ def _card(c: StageCard) -> str:
     pics = []
     if c.animation:
         pics.append(
-            f'<img src="{_e(c.animation)}" width="480" height="360" '
+            f'<img src="{_e(c.animation)}" width="400" height="300" '
             f'alt="the arm moving along {_e(c.title)} (MuJoCo replay)">'
         )
     pics.append(f"<dl>{facts}</dl>")

@@ -20,7 +20,8 @@ def test_defaults_lie_inside_the_arm_and_say_where_they_come_from():
     lim = default_limits()
     assert np.all(lim.rom_deg[:, 0] >= joints.LIMITS_DEG[:, 0])
     assert np.all(lim.rom_deg[:, 1] <= joints.LIMITS_DEG[:, 1])
-    assert np.all(lim.rom_deg[:, 0] <= joints.REST_DEG) and np.all(joints.REST_DEG <= lim.rom_deg[:, 1])
+    assert np.all(lim.rom_deg[:, 0] <= joints.REST_DEG)
+    assert np.all(joints.REST_DEG <= lim.rom_deg[:, 1])
     assert np.all(lim.max_speed == 30.0) and np.all(lim.max_acceleration == 60.0)
     # conservative: a paretic shoulder is not lifted above shoulder height by default
     for name in ("side-lift", "up-lift"):

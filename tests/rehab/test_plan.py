@@ -1,15 +1,19 @@
 """The plan for one patient: Kinect frame → arm frame, inverse kinematics, `anmrehab plan`."""
 
 import json
+import re
 import shutil
+import warnings
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
+from PIL import Image
 
 from anmrehab.arm import joints
 from anmrehab.arm.kinematics import fingertip_batch
-from anmrehab.cli import main
 from anmrehab.rehab.arm_ik import (
     ROBOT_ARM_LENGTH,
     ROBOT_SHOULDER,
@@ -18,27 +22,11 @@ from anmrehab.rehab.arm_ik import (
     joint_central,
     solve_ik,
 )
+from anmrehab.rehab.limits import default_limits
+from anmrehab.rehab.plan_output import stage_rows
+from tests.rehab.conftest import run_cli
 
 LO, HI = joints.LIMITS_DEG[:5].T
-
-
-def run(argv, capsys):
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    root = tmp_path_factory.mktemp("trsp")
-    from anmrehab.data.trsp.synth import write_synthetic
-
-    write_synthetic(root, seed=0, profile="tiny")
-    return root
 
 
 # ---------------------------------------------------------------------- inverse kinematics
@@ -109,10 +97,10 @@ def test_left_arm_is_mirrored_onto_our_right_arm():
     assert left.mirrored and not right.mirrored
 
 
-def test_body_frame_from_trials(tiny):
+def test_body_frame_from_trials(tiny_trsp):
     from anmrehab.data.trsp import load_dataset
 
-    ds = load_dataset(tiny)
+    ds = load_dataset(tiny_trsp)
     trials = ds.find(subject="P04", movement="Fwr_Bck", side="L", compensation=None)
     fr = body_frame(trials, "L")
     R = fr.rotation
@@ -124,36 +112,158 @@ def test_body_frame_from_trials(tiny):
 
 
 # ---------------------------------------------------------------------- the command
-def test_plan_smoke_on_the_tiny_set(tiny, tmp_path, capsys):
-    out = tmp_path / "plan"
-    code, stdout, err = run(["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L",
-                             "--stages", "2", "--scale", "smoke", "--trsp", str(tiny),
-                             "--seed", "0", "--out", str(out)], capsys)  # fmt: skip
+STAGES = ["path1", "path2", "normal"]
+
+
+def test_plan_writes_every_file_of_every_stage(smoke_plan):
+    out, code, stdout, err = smoke_plan
     assert code == 0, err
     assert "SYNTHETIC DATA" in stdout and "plan.md" in stdout
-    names = ["path1", "path2", "normal"]
-    for j, name in enumerate(names, start=1):
-        for suffix in ("target.csv", "learned.csv", "angles.csv", "angles.json"):
-            assert (out / f"stage{j}_{name}_{suffix}").is_file()
+    for j, name in enumerate(STAGES, start=1):
+        stem = out / f"stage{j}_{name}"
+        for suffix in (
+            "_target.csv",
+            "_learned.csv",
+            "_angles.csv",
+            "_angles.json",
+            "_trajectory.json",
+            "_trajectory.yaml",
+            ".gif",
+            "_joints.png",
+        ):
+            assert Path(f"{stem}{suffix}").is_file(), suffix
         first = (out / f"stage{j}_{name}_angles.csv").read_text().splitlines()[0]
         assert first.startswith("# SYNTHETIC DATA")
         ang = pd.read_csv(out / f"stage{j}_{name}_angles.csv", comment="#")
-        assert len(ang) == 30 and {"t", "elbow_deg", "residual_m", "reachable"} <= set(ang)
+        assert len(ang) == 30 and {"t", "t_learned", "elbow_deg", "ik_residual_m"} <= set(ang)
         assert np.all(np.diff(ang["t"]) > 0)
+        # retimed: never faster than learned
+        assert np.all(np.diff(ang["t"]) >= np.diff(ang["t_learned"]) - 1e-9)
         learned = pd.read_csv(out / f"stage{j}_{name}_learned.csv", comment="#")
         assert list(learned.columns) == ["t", "x", "y", "z"] and len(learned) == 30
         js = json.loads((out / f"stage{j}_{name}_angles.json").read_text())
         assert js["synthetic"] is True and len(js["points"]) == 30
-        assert {"t", "angles_deg", "reachable", "residual_m"} <= set(js["points"][0])
+        assert {"t", "t_learned", "angles_deg", "reachable", "ik_residual_m"} <= set(
+            js["points"][0]
+        )
+        ros = json.loads((out / f"stage{j}_{name}_trajectory.json").read_text())
+        assert ros["joint_names"][3] == "up_lift" and len(ros["points"]) > 30
+        ros_yaml = yaml.safe_load((out / f"stage{j}_{name}_trajectory.yaml").read_text())
+        assert ros_yaml == ros
+        with Image.open(out / f"stage{j}_{name}.gif") as gif:
+            assert gif.n_frames >= 10 and gif.size == (400, 300)
+    for name in (
+        "arm.urdf",
+        "plan.html",
+        "plotly.min.js",
+        "stages_3d.png",
+        "stages_filmstrip.png",
+        "match_heatmap.png",
+        "dendrogram.png",
+        "stages.csv",
+    ):
+        assert (out / name).stat().st_size > 500, name
     plan = json.loads((out / "plan.json").read_text())
-    assert plan["synthetic"] is True and plan["patient"] == "P04"
+    assert plan["synthetic"] is True and plan["patient"] == "P04" and plan["learner"] == "anm"
     assert plan["match"]["healthy"] and len(plan["stages"]) == 3
-    assert plan["stages"][0]["carry_over_dtw"] is not None  # warm start from the match
-    assert all(s["carry_over_dtw"] is not None for s in plan["stages"])
+    assert all(s["carry_over_dtw"] is not None for s in plan["stages"])  # warm start
     assert plan["body_frame"]["mirrored_onto_right_arm"] is True
+    assert plan["refused_stages"] == [] and plan["accepted_stages"] == [1, 2, 3]
+    assert set(plan["limits"]["joints"]) == set(joints.JOINT_NAMES)
+    assert {"learn_s", "robot_s", "replay_s", "export_s", "figures_s", "render_s", "html_s"} <= set(
+        plan["timings_s"]
+    )
+    lim = plan["limits"]["joints"]
+    for s in plan["stages"]:
+        c = s["check"]
+        assert c["accepted"] and c["retimed_duration_s"] >= c["original_duration_s"]
+        for n, v in c["peak_speed_deg_s"].items():
+            assert v <= lim[n]["max_speed"] + 1e-9
+        for n, v in c["peak_acceleration_deg_s2"].items():
+            assert v <= lim[n]["max_acceleration"] * (1 + 1e-6)
+        assert c["replay"]["tracking_error_max_cm"] >= c["replay"]["tracking_error_mean_cm"] > 0
+        # issue: the plan says how good its paths are, in units a therapist reads
+        assert s["path_error_max_cm"] >= s["path_error_mean_cm"] > 0
+        assert 0 < s["peak_speed_deg_s"] <= 30 + 1e-9 and s["peak_acceleration_deg_s2"] > 0
     md = (out / "plan.md").read_text()
-    assert md.startswith("**SYNTHETIC DATA") and "out of reach" in md
-    assert (out / "stages_3d.png").stat().st_size > 1000
+    assert md.startswith("**SYNTHETIC DATA") and "IK residual worst (mm)" in md
+    assert "path error mean (cm)" in md and "worst miss" not in md
+    assert "replay error mean (cm)" in md and "Learner: **anm**" in md
+    page = (out / "plan.html").read_text()
+    assert "SYNTHETIC DATA" in page and 'src="plotly.min.js"' in page
+    assert not re.search(r"""(src|href)=["']?(https?:)?//""", page)  # nothing from the network
+
+
+def _plan(tiny_trsp, **kw):
+    from anmrehab.data.trsp import load_dataset
+    from anmrehab.experiments.toronto import get_scale
+    from anmrehab.rehab.plan import make_plan, prepare_plan
+
+    sc = get_scale("smoke")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        src = prepare_plan(load_dataset(tiny_trsp), "P04", "Fwr_Bck", "L")
+    return make_plan(src, k=2, seed=0, params=sc.params(), stop=sc.stop,
+                     warm_cycles=sc.adaptive_cycles, **kw)  # fmt: skip
+
+
+def test_a_refused_stage_is_not_exported_the_rest_is_and_the_exit_status_says_so(
+    tiny_trsp, tmp_path, capsys
+):
+    # a workspace that only the farthest-reaching stage leaves (same seed, same learning)
+    plan = _plan(tiny_trsp)
+    reach = [float(ps.robot.fingertip[:, 0].max()) for ps in plan.stages]
+    order = np.argsort(reach)
+    far, second = int(order[-1]), int(order[-2])
+    assert reach[far] - reach[second] > 0.002, reach
+    x_hi = round((reach[far] + reach[second]) / 2, 4)
+    out = tmp_path / "plan"
+    code, _, err = run_cli(
+        ["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L", "--scale", "smoke",
+         "--trsp", str(tiny_trsp), "--seed", "0", "--workspace", f"x=-0.1:{x_hi}", "--no-plot",
+         "--out", str(out)], capsys)  # fmt: skip
+    assert code == 3, err  # documented: 3 = some stage refused, the rest written
+    j, name = far + 1, STAGES[far]
+    assert f"anmrehab: refused: stage {j} ({name}): workspace:" in err
+    assert "beyond the workspace's upper x" in err
+    for k, other in enumerate(STAGES, start=1):
+        robot_files = [
+            out / f"stage{k}_{other}_{s}"
+            for s in ("angles.csv", "angles.json", "trajectory.json", "trajectory.yaml")
+        ]
+        assert all(f.is_file() != (k == j) for f in robot_files), other
+        assert (out / f"stage{k}_{other}_learned.csv").is_file()
+    summary = json.loads((out / "plan.json").read_text())
+    assert summary["refused_stages"] == [j]
+    row = summary["stages"][far]
+    assert row["accepted"] is False and row["check"]["violations"][0]["kind"] == "workspace"
+    assert row["check"]["violations"][0]["limit"] == x_hi
+    assert summary["limits"]["workspace"]["x"] == [-0.1, x_hi]
+    assert summary["limits"]["sources"]["workspace"] == "command line"
+    md = (out / "plan.md").read_text()
+    assert f"**Stage {j} ({name}) refused:**" in md and "**1 of 3 stages refused**" in md
+
+
+def test_a_stage_outside_the_range_of_motion_is_refused(tiny_trsp):
+    plan = _plan(tiny_trsp, limits=default_limits().replace(rom={"elbow": (0, 40)}),
+                 replay_stages=False)  # fmt: skip
+    assert all(not ps.accepted for ps in plan.stages)
+    v = plan.stages[0].robot.violations[0]
+    assert v.kind == "range_of_motion" and v.what == "elbow" and v.excess > 0
+    assert "beyond the patient's range 0° to 40°" in plan.stages[0].robot.refusal
+
+
+@pytest.mark.parametrize("learner", ["ga", "cmaes", "random"])
+def test_any_learner_of_the_registry_can_plan(tiny_trsp, learner):
+    plan = _plan(tiny_trsp, learner=learner, stage_evals=40)
+    assert plan.learner == learner and plan.stage_evals == 40
+    assert plan.warm["evaluations"] == 40
+    for ps in plan.stages:
+        assert ps.result.cycles == 40 and ps.result.carry_over is not None
+        assert ps.result.learned.shape == (30, 3)
+    rows = stage_rows(plan)
+    assert all(r["learner"] == learner and r["evaluations"] == 40 for r in rows)
+    assert all(r["cycles"] is None for r in rows)
 
 
 @pytest.mark.parametrize(
@@ -164,25 +274,44 @@ def test_plan_smoke_on_the_tiny_set(tiny, tmp_path, capsys):
         (["--patient", "P01", "--movement", "Sd2Sd_Bck"], "P01 has no Sd2Sd_Bck trial"),
         (["--stages", "0"], "--stages 0"),
         (["--side", "up"], "unknown side"),
+        (["--learner", "ik"], "'ik' is a bound (an oracle that reads the target), not a learner"),
+        (["--learner", "cma"], "unknown learner 'cma'; did you mean 'cmaes'?"),
+        (["--rom", "elbow=0:170"], "outside the arm's joint limits 0° to 145°"),
+        (["--rom", "knee=0:90"], "unknown joint 'knee'"),
+        (["--rom", "elbow"], "write NAME=LO:HI"),
+        (["--max-speed", "-3"], "must be a speed or acceleration > 0"),
+        (["--workspace", "w=0:1"], "the axis must be x, y or z"),
+        (["--limits", "nowhere.toml"], "cannot read it"),
     ],
 )
-def test_plan_bad_input(tiny, tmp_path, capsys, args, message):
+def test_plan_bad_input(tiny_trsp, tmp_path, capsys, args, message):
     base = {"--patient": "P04", "--movement": "Fwr_Bck", "--side": "L"}
     for k, v in zip(args[::2], args[1::2]):
         base[k] = v
     argv = ["plan", *[x for kv in base.items() for x in kv], "--scale", "smoke", "--trsp",
-            str(tiny), "--out", str(tmp_path / "o")]  # fmt: skip
-    code, _, err = run(argv, capsys)
+            str(tiny_trsp), "--out", str(tmp_path / "o")]  # fmt: skip
+    code, _, err = run_cli(argv, capsys)
     assert code == 2 and err.startswith("anmrehab: error:") and message in err
     assert err.count("\n") == 1
 
 
-def test_plan_without_compensatory_trials(tiny, tmp_path, capsys):
+def test_plan_limits_file_errors_are_one_line(tiny_trsp, tmp_path, capsys):
+    bad = tmp_path / "limits.toml"
+    bad.write_text('max_speed = "30 deg"\n')
+    code, _, err = run_cli(["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L",
+                            "--scale", "smoke", "--trsp", str(tiny_trsp), "--limits", str(bad),
+                            "--out", str(tmp_path / "o")], capsys)  # fmt: skip
+    assert code == 2 and err.count("\n") == 1
+    assert "limits.toml: max_speed: '30 deg' is an angle, not a joint speed" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_plan_without_compensatory_trials(tiny_trsp, tmp_path, capsys):
     data = tmp_path / "trsp"
-    shutil.copytree(tiny, data)
+    shutil.copytree(tiny_trsp, data)
     for folder in (data / "data_new").glob("H*/Rch_Fwr_Bck_LnFwr_L"):
         shutil.rmtree(folder)
-    code, _, err = run(["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L",
-                        "--scale", "smoke", "--trsp", str(data), "--out", str(tmp_path / "o")],
-                       capsys)  # fmt: skip
+    code, _, err = run_cli(["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L",
+                            "--scale", "smoke", "--trsp", str(data), "--out",
+                            str(tmp_path / "o")], capsys)  # fmt: skip
     assert code == 2 and "Rch_Fwr_Bck_LnFwr_L" in err and "Fwr_Bck_LnFwr_R" in err

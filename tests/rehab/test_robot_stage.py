@@ -69,7 +69,7 @@ def test_the_workspace_refuses_with_the_axis_and_distance():
     ws[1, 2] = tip[:, 2].max() - 0.03  # the path rises 3 cm above the box
     rs = make_robot_stage(tip, 0.08, lim.replace(workspace=ws))
     assert not rs.accepted
-    v = [v for v in rs.violations if v.kind == "workspace"][0]
+    v = next(v for v in rs.violations if v.kind == "workspace")
     assert v.what == "z" and 0.02 < v.excess < 0.04
     assert "beyond the workspace's upper z" in v.message and "cm" in v.message
 

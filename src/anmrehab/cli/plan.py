@@ -8,7 +8,6 @@ from anmrehab.cli.app import cli
 from anmrehab.cli.trsp import _trsp_movement, _trsp_side, _trsp_write_guard
 
 _STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]  # rehab.progressive
-_LEARNERS = ["anm", "random", "ga", "cmaes"]  # the baselines registry's learners
 #: Exit status when a stage was refused by the limit checks (the rest of the plan written).
 EXIT_REFUSED = 3
 
@@ -116,10 +115,11 @@ def _toronto_dataset(trsp: str | None, console):
 )
 @click.option(
     "--learner",
-    type=click.Choice(_LEARNERS),
     default="anm",
     show_default=True,
-    help="Who learns the stages: the ANM, or a baseline (random search, the plain GA, CMA-ES).",
+    metavar="anm|random|ga|cmaes",
+    help="Who learns the stages: the ANM, or a learner of the baselines registry (random "
+    "search, the plain GA, CMA-ES).",
 )
 @click.option(
     "--evals",
@@ -205,7 +205,7 @@ def plan_command(
 
     from anmrehab.errors import OptionError
     from anmrehab.experiments.toronto import get_scale
-    from anmrehab.rehab.plan import make_plan, prepare_plan
+    from anmrehab.rehab.plan import check_learner, make_plan, prepare_plan
     from anmrehab.rehab.plan_output import stage_rows, write_plan
 
     if k < 1:
@@ -214,6 +214,7 @@ def plan_command(
             f"the plan would be single-stage adaptive learning"
         )
     sc = get_scale(scale)
+    check_learner(learner)
     limits = _limits(limits_file, rom, max_speed, max_acceleration, workspace)
     folder = _trsp_write_guard(out)
     console = Console()

@@ -87,6 +87,7 @@ __all__ = [
     "Plan",
     "PlanSource",
     "PlanStage",
+    "check_learner",
     "learner_bounds",
     "make_plan",
     "plan_learners",
@@ -349,7 +350,8 @@ def plan_learners() -> list[str]:
     return learner_names(LEARNER)
 
 
-def _check_learner(name: str) -> None:
+def check_learner(name: str) -> None:
+    """Refuse a name that is not a learner of the baselines registry, saying what is."""
     if name in plan_learners():
         return
     if name in REGISTRY:
@@ -465,7 +467,7 @@ def make_plan(
         )
     if warm_start not in WARM_STARTS:
         raise OptionError(f"warm start {warm_start!r} is unknown; choose {', '.join(WARM_STARTS)}")
-    _check_learner(learner)
+    check_learner(learner)
     if stop is None and cycles is None:
         stop = StopRule()
     limits = limits if limits is not None else default_limits()

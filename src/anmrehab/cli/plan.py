@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import click
 
 from anmrehab.cli.app import cli
@@ -218,8 +220,11 @@ def plan_command(
     limits = _limits(limits_file, rom, max_speed, max_acceleration, workspace)
     folder = _trsp_write_guard(out)
     console = Console()
+    t0 = time.perf_counter()
     ds, info, flag = _toronto_dataset(trsp, console)
+    t1 = time.perf_counter()
     source = prepare_plan(ds, patient, movement, side)
+    t2 = time.perf_counter()
     console.print(
         f"{source.patient} {source.task}: nearest healthy LnFwr movement {source.healthy} "
         f"(distance {source.distance:.3f}); learning {k + 1} stages at scale {sc.name}"
@@ -238,6 +243,7 @@ def plan_command(
         limits=limits,
     )
     plan.settings.update({"scale": sc.name, "data": info})
+    plan.timings = {"data_s": t1 - t0, "match_s": t2 - t1, **plan.timings}
     command = (
         f"anmrehab plan --patient {source.patient} --movement {source.movement} --side "
         f"{source.side} --stages {k} --scale {sc.name}"
@@ -292,7 +298,7 @@ def plan_command(
     tm = plan.timings
     console.print(
         f"wrote {len(written)} files to {folder} (plan.md, plan.html) in "
-        f"{plan.wall_time_s + sum(v for k, v in tm.items() if k not in ('learn_s', 'robot_s', 'replay_s')):.1f} s: "  # noqa: E501
+        f"{time.perf_counter() - t0:.1f} s: "
         + ", ".join(f"{k.removesuffix('_s')} {v:.1f} s" for k, v in tm.items())
     )
     refused = [r for r in rows if not r["accepted"]]

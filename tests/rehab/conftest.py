@@ -1,6 +1,10 @@
+import subprocess
+import sys
+
 import pytest
 
 from anmrehab.cli import main
+from anmrehab.data.trsp.synth import write_synthetic
 
 
 def run_cli(argv, capsys):
@@ -17,8 +21,6 @@ def run_cli(argv, capsys):
 @pytest.fixture(scope="session")
 def tiny_trsp(tmp_path_factory):
     """The tiny synthetic TRSP stand-in (seed 0)."""
-    from anmrehab.data.trsp.synth import write_synthetic
-
     root = tmp_path_factory.mktemp("trsp")
     write_synthetic(root, seed=0, profile="tiny")
     return root
@@ -28,9 +30,6 @@ def tiny_trsp(tmp_path_factory):
 def smoke_plan(tiny_trsp, tmp_path_factory):
     """A whole plan (figures, animations, plan.html) at smoke scale, made once by the CLI:
     its folder, exit status, stdout and stderr."""
-    import subprocess
-    import sys
-
     out = tmp_path_factory.mktemp("plan") / "P04"
     argv = [sys.executable, "-m", "anmrehab.cli", "plan", "--patient", "P04", "--movement",
             "Fwr_Bck", "--side", "L", "--stages", "2", "--scale", "smoke", "--trsp",

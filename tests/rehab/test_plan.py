@@ -14,6 +14,8 @@ from PIL import Image
 
 from anmrehab.arm import joints
 from anmrehab.arm.kinematics import fingertip_batch
+from anmrehab.data.trsp import load_dataset
+from anmrehab.experiments.toronto import get_scale
 from anmrehab.rehab.arm_ik import (
     ROBOT_ARM_LENGTH,
     ROBOT_SHOULDER,
@@ -23,6 +25,7 @@ from anmrehab.rehab.arm_ik import (
     solve_ik,
 )
 from anmrehab.rehab.limits import default_limits
+from anmrehab.rehab.plan import make_plan, prepare_plan
 from anmrehab.rehab.plan_output import stage_rows
 from tests.rehab.conftest import run_cli
 
@@ -195,10 +198,6 @@ def test_plan_writes_every_file_of_every_stage(smoke_plan):
 
 
 def _plan(tiny_trsp, **kw):
-    from anmrehab.data.trsp import load_dataset
-    from anmrehab.experiments.toronto import get_scale
-    from anmrehab.rehab.plan import make_plan, prepare_plan
-
     sc = get_scale("smoke")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -5,19 +5,23 @@ from __future__ import annotations
 import time
 
 import click
+import numpy as np
 
 from anmrehab.cli.app import cli
 from anmrehab.cli.trsp import _trsp_movement, _trsp_side, _trsp_write_guard
+from anmrehab.rehab.limits import (
+    AXES,
+    LimitsError,
+    default_limits,
+    load_limits,
+    parse_quantity,
+)
 
 _STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]  # rehab.progressive
-#: Exit status when a stage was refused by the limit checks (the rest of the plan written).
-EXIT_REFUSED = 3
 
 
 def _range(text: str, option: str, unit: str) -> tuple[str, tuple[float, float]]:
     """``NAME=LO:HI`` → (NAME, (LO, HI)); a clear error otherwise."""
-    from anmrehab.rehab.limits import LimitsError, parse_quantity
-
     name, eq, rest = text.partition("=")
     lo, colon, hi = rest.partition(":")
     if not (eq and colon and name.strip()):
@@ -32,10 +36,6 @@ def _range(text: str, option: str, unit: str) -> tuple[str, tuple[float, float]]
 
 def _limits(path, rom, max_speed, max_acceleration, workspace):
     """The limits: the defaults, then the file, then the options."""
-    import numpy as np
-
-    from anmrehab.rehab.limits import AXES, LimitsError, default_limits, load_limits
-
     lim = load_limits(path) if path else default_limits()
     roms = dict(_range(r, "--rom", "deg") for r in rom)
     ws = None
@@ -208,7 +208,7 @@ def plan_command(
     from anmrehab.errors import OptionError
     from anmrehab.experiments.toronto import get_scale
     from anmrehab.rehab.plan import check_learner, make_plan, prepare_plan
-    from anmrehab.rehab.plan_output import stage_rows, write_plan
+    from anmrehab.rehab.plan_output import EXIT_REFUSED, stage_rows, write_plan
 
     if k < 1:
         raise OptionError(

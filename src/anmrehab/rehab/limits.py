@@ -280,6 +280,24 @@ class Limits:
             src["workspace"] = source
         return Limits(r, v, a, w, src)
 
+    def table(self) -> tuple[list[str], list[list[str]]]:
+        """A header and one row per joint: range of motion, the arm's limits, peak speed and
+        acceleration (for plan.md and plan.html)."""
+        header = ["joint", "range of motion (°)", "arm's limits (°)", "peak speed (°/s)",
+                  "peak acceleration (°/s²)"]  # fmt: skip
+        rows = [
+            [n, f"{self.rom_deg[i][0]:g} to {self.rom_deg[i][1]:g}",
+             f"{_ARM[i][0]:g} to {_ARM[i][1]:g}", f"{self.max_speed[i]:g}",
+             f"{self.max_acceleration[i]:g}"]
+            for i, n in enumerate(joints.JOINT_NAMES)
+        ]  # fmt: skip
+        return header, rows
+
+    def workspace_text(self) -> str:
+        """``x lo to hi m, y …, z …``."""
+        w = self.workspace
+        return ", ".join(f"{ax} {w[0, k]:g} to {w[1, k]:g} m" for k, ax in enumerate(AXES))
+
     def to_dict(self) -> dict:
         """JSON-ready: per joint its range, the arm's limits, speed and acceleration."""
         return {

@@ -363,19 +363,8 @@ def _page(plan, rows, banner, command, gifs, joints_png, heat, dend, strip, file
         for h, d in src.ranking
     ]
     lim = plan.limits
-    limits_rows = [
-        [
-            n,
-            f"{lim.rom_deg[i][0]:g} to {lim.rom_deg[i][1]:g}",
-            f"{joints.LIMITS_DEG[i][0]:g} to {joints.LIMITS_DEG[i][1]:g}",
-            f"{lim.max_speed[i]:g}",
-            f"{lim.max_acceleration[i]:g}",
-        ]
-        for i, n in enumerate(joints.JOINT_NAMES)
-    ]
-    ws = ", ".join(
-        f"{ax} {lim.workspace[0, k]:g} to {lim.workspace[1, k]:g} m" for k, ax in enumerate("xyz")
-    )
+    limits_header, limits_rows = lim.table()
+    ws = lim.workspace_text()
     notes = [f"Fingertip workspace (arm frame): {ws}."] + [
         f"{k}: {v}" for k, v in lim.sources.items()
     ]
@@ -404,13 +393,7 @@ def _page(plan, rows, banner, command, gifs, joints_png, heat, dend, strip, file
         dendrogram=None if dend is None else dend.name,
         filmstrip=None if strip is None else strip.name,
         stages_3d="stages_3d.png",
-        limits_header=[
-            "joint",
-            "range of motion (°)",
-            "arm's limits (°)",
-            "peak speed (°/s)",
-            "peak acceleration (°/s²)",
-        ],
+        limits_header=limits_header,
         limits_rows=limits_rows,
         limit_notes=notes,
         files=sorted(set(files)),

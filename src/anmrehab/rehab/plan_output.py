@@ -284,30 +284,9 @@ def _md_table(header: list[str], rows: list[list[str]], align: str) -> list[str]
 
 def _limits_md(plan: Plan) -> list[str]:
     lim = plan.limits
-    rows = [
-        [
-            n,
-            f"{lim.rom_deg[i][0]:g} to {lim.rom_deg[i][1]:g}",
-            f"{joints.LIMITS_DEG[i][0]:g} to {joints.LIMITS_DEG[i][1]:g}",
-            f"{lim.max_speed[i]:g}",
-            f"{lim.max_acceleration[i]:g}",
-        ]
-        for i, n in enumerate(joints.JOINT_NAMES)
-    ]
-    ws = ", ".join(
-        f"{ax} {lim.workspace[0, k]:g} to {lim.workspace[1, k]:g} m" for k, ax in enumerate("xyz")
-    )
-    out = _md_table(
-        [
-            "joint",
-            "range of motion (°)",
-            "arm's limits (°)",
-            "peak speed (°/s)",
-            "peak acceleration (°/s²)",
-        ],
-        rows,
-        "lrrrr",
-    )
+    header, rows = lim.table()
+    ws = lim.workspace_text()
+    out = _md_table(header, rows, "lrrrr")
     out += ["", f"Fingertip workspace (arm frame): {ws}.", "", "Where the numbers come from:", ""]
     out += [f"- `{k}`: {v}" for k, v in lim.sources.items()]
     return out

@@ -346,8 +346,9 @@ def _markdown(
             if w.get("cycles") is not None
             else f"{w['evaluations']} evaluations"
         )
+        who = "the ANM" if plan.learner == "anm" else f"the {plan.learner} learner"
         out += [
-            f"Warm start: the {plan.learner} learner first learned {w['healthy']}'s "
+            f"Warm start: {who} first learned {w['healthy']}'s "
             f"compensatory → normal movement for {spent} (DTW {w['first']:.3f} → "
             f"{w['final']:.3f}; best constant {w['best_constant']:.3f}).",
             "",

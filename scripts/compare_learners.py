@@ -193,9 +193,19 @@ def run_rng(suite: str, learner: str, key: str, seed: int) -> np.random.Generato
 
 
 # ----------------------------------------------------------------------------- one run
-def job_key(setting: str, suite: str, key: str, seed: int, budget: int) -> str:
+@lru_cache(maxsize=None)
+def resolved(setting: str) -> str:
+    """The setting with every option spelled out (the ANM's full parameters), so that a cached
+    run is never reused after a default changed."""
+    from anmrehab.anm import ANMParams
+
     name, opts = parse_setting(setting)
-    blob = json.dumps([name, sorted(opts.items()), suite, key, seed, budget], default=str)
+    full = ANMParams(**opts).to_dict() if name in ("anm", "random") else opts
+    return json.dumps([name, sorted(full.items())], default=str)
+
+
+def job_key(setting: str, suite: str, key: str, seed: int, budget: int) -> str:
+    blob = json.dumps([resolved(setting), suite, key, seed, budget])
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
 

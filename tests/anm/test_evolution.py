@@ -133,3 +133,32 @@ def test_reference_block_sets_the_share_of_reference_cycles():
     ] * 3 + ["reference"]
     assert {level_of(c, 4, 0) for c in range(50)} == {"cytoskeletal"}
     assert [level_of(c, 2) for c in range(5)] == [level_of(c, 2, 2) for c in range(5)]
+
+
+class _Counting:
+    """A task seen through a counter of fitness calls."""
+
+    def __init__(self, task):
+        self._task, self.calls = task, 0
+
+    def __getattr__(self, name):
+        return getattr(self._task, name)
+
+    def fitness(self, seqs):
+        self.calls += 1
+        return self._task.fitness(seqs)
+
+
+def test_skip_repeats_saves_evaluations_and_changes_no_cycle(toy_task, small_params):
+    runs = {}
+    for skip in (False, True):
+        task = _Counting(toy_task)
+        p = small_params.replace(skip_repeats=skip, decode="time", n_controls=4)
+        anm = ANM(task, p, seed=3)
+        anm.run(24)
+        runs[skip] = (anm.state.history_fitness, task.calls)
+    assert runs[True][0] == runs[False][0]  # the same best DTW after every cycle
+    per_cycle = small_params.n_subnets  # = n_high_level in small_params
+    assert runs[False][1] == 24 * per_cycle
+    # at least the unmutated copy of the elite is not scored again after the first cycle
+    assert runs[True][1] <= 24 * per_cycle - 23

@@ -210,6 +210,22 @@ class ANM:
     def _fitness(self, raster: np.ndarray, mask: np.ndarray) -> float:
         return float(self.task.fitness(self._decoder(raster, mask)))
 
+    def _scores(self, pairs) -> np.ndarray:
+        """Fitness of each (raster, mask). With ``skip_repeats``, an output identical to the
+        elite's is given the elite's known fitness without scoring it again (the fitness is a
+        function of the output alone), so it costs no fitness evaluation."""
+        st = self.state
+        known = self.params.skip_repeats and math.isfinite(st.elite_fitness)
+        elite = self._decoder(st.elite_raster, st.mask).copy() if known else None
+        fits = []
+        for raster, mask in pairs:
+            seqs = self._decoder(raster, mask)
+            if known and np.array_equal(seqs, elite):
+                fits.append(st.elite_fitness)
+            else:
+                fits.append(float(self.task.fitness(seqs)))
+        return np.array(fits)
+
     def best_sequences(self) -> np.ndarray:
         """The elite's output sequences (e.g. motor angles) under the best mask."""
         return self.sequences(self.state.elite_raster, self.state.mask)
@@ -242,7 +258,7 @@ class ANM:
         st, p = self.state, self.params
         n_sub, m = st.raster.shape[:2]
         # I. evaluate every subnet under the best mask
-        fits = np.array([self._fitness(st.raster[s], st.mask) for s in range(n_sub)])
+        fits = self._scores((st.raster[s], st.mask) for s in range(n_sub))
         b = int(np.argmin(fits))
         if fits[b] < st.elite_fitness:  # an equal DTW does not replace the elite
             st.elite = st.genome[b].copy()
@@ -275,7 +291,7 @@ class ANM:
     def _reference_cycle(self) -> None:
         st, p = self.state, self.params
         # I. evaluate each high-level neuron's mask on the elite (its trains are cached)
-        fits = np.array([self._fitness(st.elite_raster, mk) for mk in st.masks])
+        fits = self._scores((st.elite_raster, mk) for mk in st.masks)
         b = int(np.argmin(fits))
         if fits[b] < st.elite_fitness:
             st.mask = st.masks[b].copy()

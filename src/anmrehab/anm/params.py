@@ -24,7 +24,7 @@ __all__ = ["LEGACY", "ANMParams", "params_markdown"]
 
 #: Fields added after the first release, with the value that reproduces what a stored dict
 #: written without them meant (before ``decode`` existed, every run decoded by index).
-LEGACY = {"decode": "index", "n_controls": 8, "control_interp": "linear"}
+LEGACY = {"decode": "index", "n_controls": 8, "control_interp": "linear", "skip_repeats": False}
 
 
 def _p(default, source: str, doc: str, **kw):
@@ -114,6 +114,13 @@ class ANMParams:
         "default",
         "Reference cycles after each cytoskeletal block; None: as many as `block`; 0: the "
         "masks never learn.",
+    )
+    skip_repeats: bool = _p(
+        False,
+        "default",
+        "Do not score again an output identical to the elite's (the unmutated copy, a neutral "
+        "mutation): it gets the elite's known DTW and costs no fitness evaluation. Every "
+        "cycle's result is the same either way.",
     )
     initial_mask: str = _p(
         "ones",

@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import time
+
 import click
+from rich.console import Console
 
 from anmrehab.cli.app import cli
-from anmrehab.cli.runner import executor_options, run_with_progress
+from anmrehab.cli.runner import PRELOAD, executor_options, run_progress, runs_line
+from anmrehab.experiments.compare import compare, get_scale
+from anmrehab.parallel import make_executor, parse_scheduler
 
 
 @cli.command("compare")
@@ -55,42 +60,24 @@ def compare_command(suite, scale, seeds, data, workers, scheduler, out, no_plot)
     so the same command after an interruption resumes; a folder made with other settings is
     refused.
     """
-    import time
-
-    from rich.console import Console
-
-    from anmrehab.experiments import compare
-    from anmrehab.parallel import make_executor, parse_scheduler
-
     t0 = time.perf_counter()
-    sc = compare.get_scale(scale)  # bad options fail at once, before any work
+    sc = get_scale(scale)  # bad options fail at once, before any work
     if scheduler is not None:
         parse_scheduler(scheduler)
     n_seeds = sc.default_seeds if seeds is None else seeds
-    p = compare.plan(suite, sc, n_seeds, out, data=data)
     console = Console(stderr=True)
-    with make_executor(workers, scheduler, preload=("anmrehab.baselines",)) as ex:
-        manifest = compare.open_folder(p, executor=ex.description)
-        records, before = run_with_progress(
-            p,
-            ex,
-            compare.run,
-            total=p.cost,
-            label="of {task.total:,.0f} evaluations",
-            out=out,
-            console=console,
-            eta=False,
-        )
-    sections = compare.results(p, records)
-    manifest = compare.finish(p, manifest, records, wall_time_s=time.perf_counter() - t0)
-    written = compare.write_report(out, sections, manifest, figures=not no_plot)
-    manifest = compare.finish(p, manifest, records, wall_time_s=time.perf_counter() - t0)
-    lines = [
-        f"{len(p.specs)} runs ({len(p.specs) - before} run now, {before} already done), "
-        f"{p.cost:,} evaluations, {time.perf_counter() - t0:.1f} s on {ex.description}"
-    ]
-    for sec in sections:
+    label = "of {task.total:,.0f} evaluations"
+    with (
+        make_executor(workers, scheduler, preload=PRELOAD) as ex,
+        run_progress(console, label, out=out, eta=False) as on_run,
+    ):
+        res = compare(
+            suite, sc, n_seeds, out, ex, data=data, progress=on_run, report=True,
+            figures=not no_plot,
+        )  # fmt: skip
+    lines = [runs_line(res, f"{res.plan.total:,} evaluations", time.perf_counter() - t0, ex)]
+    for sec in res.results:
         for t in sec.tables:
             lines += [f"  {f}" for f in t.findings[:5]]
-    lines.append(f"wrote {len(written)} files to {out} (compare.md, compare.html)")
+    lines.append(f"wrote {len(res.written)} files to {out} (compare.md, compare.html)")
     click.echo("\n".join(lines))

@@ -2,16 +2,33 @@
 
 from __future__ import annotations
 
+import time
+
 import click
+from rich.console import Console
 
 from anmrehab.cli.app import cli
 from anmrehab.cli.plan import _toronto_dataset
-from anmrehab.cli.runner import executor_options, run_with_progress
+from anmrehab.cli.runner import PRELOAD, executor_options, run_progress, runs_line
+from anmrehab.experiments.reproduce import reproduce_world
+from anmrehab.experiments.scales import get_scale as get_world_scale
+from anmrehab.experiments.toronto import get_scale as get_toronto_scale
+from anmrehab.experiments.toronto import prepare, reproduce_toronto
+from anmrehab.parallel import make_executor, parse_scheduler
 
 
 @cli.group("reproduce")
 def reproduce_group() -> None:
     """Reproduce the paper's tables with many seeds, in parallel, resumably."""
+
+
+def _findings(outcome, ids, *, prefix: bool) -> list[str]:
+    out = []
+    for sec in outcome.results:
+        for t in sec.tables:
+            if t.id in ids:
+                out += [f"  {t.id}: {f}" if prefix else f"  {f}" for f in t.findings[:2]]
+    return out
 
 
 @reproduce_group.command("world")
@@ -46,50 +63,22 @@ def reproduce_world_command(scale, seeds, workers, scheduler, out, no_plot) -> N
     after an interruption resumes where it stopped; a folder made with other settings is
     refused.
     """
-    import time
-
-    from rich.console import Console
-
-    from anmrehab.experiments import reproduce
-    from anmrehab.experiments.scales import get_scale
-    from anmrehab.parallel import make_executor, parse_scheduler
-    from anmrehab.report.markdown import write_report
-
     t0 = time.perf_counter()
-    sc = get_scale(scale)  # bad options fail at once, before any work
+    sc = get_world_scale(scale)  # bad options fail at once, before any work
     if scheduler is not None:
         parse_scheduler(scheduler)
     n_seeds = sc.default_seeds if seeds is None else seeds
-    p = reproduce.plan(sc, n_seeds, out)
     console = Console(stderr=True)
-    with make_executor(workers, scheduler, preload=("anmrehab.experiments.world",)) as ex:
-        manifest = reproduce.open_folder(p, executor=ex.description)
-        records, before = run_with_progress(
-            p,
-            ex,
-            reproduce.run,
-            total=p.cycles,
-            label="of {task.total:,.0f} cycles",
-            out=out,
-            console=console,
-        )
-    sections = reproduce.results(p, records)
-    manifest = reproduce.finish(
-        p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
-    )
-    written = write_report(out, sections, manifest, figures=not no_plot)
-    manifest = reproduce.finish(
-        p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
-    )
-    lines = [
-        f"{len(p.specs)} runs ({len(p.specs) - before} run now, {before} already done), "
-        f"{p.cycles:,} cycles, {time.perf_counter() - t0:.1f} s on {ex.description}"
-    ]
-    for sec in sections:
-        for t in sec.tables:
-            if t.id in ("table3", "table8"):
-                lines += [f"  {f}" for f in t.findings[:2]]
-    lines.append(f"wrote {len(written)} files to {out} (report.md, report.html)")
+    label = "of {task.total:,.0f} cycles"
+    with (
+        make_executor(workers, scheduler, preload=PRELOAD) as ex,
+        run_progress(console, label, out=out) as on_run,
+    ):
+        res = reproduce_world(sc, n_seeds, out, ex, on_run, report=True, figures=not no_plot)
+    amount = f"{res.plan.total:,} cycles"
+    lines = [runs_line(res, amount, time.perf_counter() - t0, ex)]
+    lines += _findings(res, ("table3", "table8"), prefix=False)
+    lines.append(f"wrote {len(res.written)} files to {out} (report.md, report.html)")
     click.echo("\n".join(lines))
 
 
@@ -142,49 +131,24 @@ def reproduce_toronto_command(
     after an interruption resumes where it stopped; a folder made with other settings or other
     data is refused.
     """
-    import time
-
-    from rich.console import Console
-
-    from anmrehab.experiments import toronto_reproduce as tr
-    from anmrehab.experiments.toronto import get_scale, prepare
-    from anmrehab.parallel import make_executor, parse_scheduler
-
     t0 = time.perf_counter()
-    sc = get_scale(scale)  # bad options fail at once, before any work
+    sc = get_toronto_scale(scale)  # bad options fail at once, before any work
     if scheduler is not None:
         parse_scheduler(scheduler)
     n_seeds = sc.default_seeds if seeds is None else seeds
     console = Console(stderr=True)
     ds, info, _ = _toronto_dataset(trsp, console)
     data = prepare(ds, info, bounds_scope=bounds_scope)
-    p = tr.plan(sc, n_seeds, out, data)
-    with make_executor(workers, scheduler, preload=("anmrehab.experiments.toronto",)) as ex:
-        manifest = tr.open_folder(p, executor=ex.description)
-        records, before = run_with_progress(
-            p,
-            ex,
-            tr.run,
-            total=p.cycles,
-            label="of ≤ {task.total:,.0f} cycles",
-            out=out,
-            console=console,
+    label = "of ≤ {task.total:,.0f} cycles"
+    with (
+        make_executor(workers, scheduler, preload=PRELOAD) as ex,
+        run_progress(console, label, out=out) as on_run,
+    ):
+        res = reproduce_toronto(
+            sc, n_seeds, out, ex, data, on_run, report=True, figures=not no_plot
         )
-    sections = tr.results(p, records)
-    manifest = tr.finish(
-        p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
-    )
-    written = tr.write_report(out, sections, manifest, figures=not no_plot)
-    manifest = tr.finish(
-        p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
-    )
-    lines = [
-        f"{len(p.specs)} runs ({len(p.specs) - before} run now, {before} already done), "
-        f"≤ {p.cycles:,} cycles, {time.perf_counter() - t0:.1f} s on {ex.description}"
-    ]
-    for sec in sections:
-        for t in sec.tables:
-            if t.id in ("table13", "table22", "table24", "toronto_bounds"):
-                lines += [f"  {t.id}: {f}" for f in t.findings[:2]]
-    lines.append(f"wrote {len(written)} files to {out} (report.md, report.html)")
+    amount = f"≤ {res.plan.total:,} cycles"
+    lines = [runs_line(res, amount, time.perf_counter() - t0, ex)]
+    lines += _findings(res, ("table13", "table22", "table24", "toronto_bounds"), prefix=True)
+    lines.append(f"wrote {len(res.written)} files to {out} (report.md, report.html)")
     click.echo("\n".join(lines))

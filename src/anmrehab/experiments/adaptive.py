@@ -36,8 +36,8 @@ from anmrehab.experiments.common import (
     record_of,
     summarise,
 )
-from anmrehab.experiments.runs import RunSpec, Stage
-from anmrehab.experiments.scales import Scale
+from anmrehab.experiments.framework.spec import RunSpec, Stage
+from anmrehab.experiments.scales import WorldScale
 from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel
 from anmrehab.report.tables import Column, Table
 
@@ -60,12 +60,12 @@ DISCUSSION = [
 ]
 
 
-def _sets(scale: Scale):
+def _sets(scale: WorldScale):
     allowed = scale.allowed()
     return (world.by_dof(3, allowed), world.by_dof(2, allowed), world.by_dof(1, allowed))
 
 
-def stages_for(triple: str, scale: Scale) -> tuple[Stage, ...]:
+def stages_for(triple: str, scale: WorldScale) -> tuple[Stage, ...]:
     """The tree of stages below ``triple`` (see the module docstring)."""
     _, pairs, singles = _sets(scale)
     c = scale.adaptive_cycles
@@ -83,13 +83,13 @@ def stages_for(triple: str, scale: Scale) -> tuple[Stage, ...]:
     return tuple(stages)
 
 
-def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+def specs(scale: WorldScale, seeds: list[int]) -> list[RunSpec]:
     triples, _, _ = _sets(scale)
     params = scale.params()
     return [RunSpec(EXPERIMENT, t, s, stages_for(t, scale), params) for t in triples for s in seeds]
 
 
-def _stage_rows(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+def _stage_rows(records: dict, scale: WorldScale, seeds: list[int]) -> pd.DataFrame:
     """Every stage of every run, one row each: triple, path, from, to, seed and measures."""
     triples, _, _ = _sets(scale)
     rows = []
@@ -180,7 +180,7 @@ COMMON_NOTES = [
 ]
 
 
-def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResult:
     triples, pairs, singles = _sets(scale)
     rows = _stage_rows(records, scale, seeds)
     c = scale.adaptive_cycles

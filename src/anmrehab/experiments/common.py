@@ -12,7 +12,7 @@ from importlib import resources
 import numpy as np
 import pandas as pd
 
-from anmrehab.experiments.runs import stage_history
+from anmrehab.experiments.framework.history import stage_history
 from anmrehab.metrics import improvement_rate
 from anmrehab.report.figures import Band
 

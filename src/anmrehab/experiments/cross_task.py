@@ -15,6 +15,7 @@ measures how far B is from A.
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
 from anmrehab.experiments import world
@@ -26,8 +27,8 @@ from anmrehab.experiments.common import (
     record_of,
     summarise,
 )
-from anmrehab.experiments.runs import RunSpec, Stage
-from anmrehab.experiments.scales import Scale
+from anmrehab.experiments.framework.spec import RunSpec, Stage
+from anmrehab.experiments.scales import WorldScale
 from anmrehab.metrics import dtw
 from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel, ScatterFigure
 from anmrehab.report.figures import ScatterSeries as Series
@@ -49,12 +50,12 @@ DISCUSSION = [
 ]
 
 
-def _groups(scale: Scale) -> dict[int, list[str]]:
+def _groups(scale: WorldScale) -> dict[int, list[str]]:
     allowed = scale.allowed()
     return {k: world.by_dof(k, allowed) for k in TABLES}
 
 
-def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+def specs(scale: WorldScale, seeds: list[int]) -> list[RunSpec]:
     params = scale.params()
     out = []
     for group in _groups(scale).values():
@@ -68,7 +69,7 @@ def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
     return out
 
 
-def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+def per_seed(records: dict, scale: WorldScale, seeds: list[int]) -> pd.DataFrame:
     rows = []
     for k, group in _groups(scale).items():
         for a in group:
@@ -94,7 +95,7 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResult:
     ps_all = per_seed(records, scale, seeds)
     groups = _groups(scale)
     out, heat, scatter = [], [], []
@@ -193,8 +194,6 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
 
 
 def _grid(summ: pd.DataFrame, names: list[str], col: str):
-    import numpy as np
-
     g = np.full((len(names), len(names)), np.nan)
     idx = {n: i for i, n in enumerate(names)}
     for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):

@@ -25,8 +25,9 @@ from anmrehab.experiments.common import (
     record_of,
     summarise,
 )
-from anmrehab.experiments.runs import RunSpec, Stage, at_cycle
-from anmrehab.experiments.scales import Scale
+from anmrehab.experiments.framework.history import at_cycle
+from anmrehab.experiments.framework.spec import RunSpec, Stage
+from anmrehab.experiments.scales import WorldScale
 from anmrehab.report.figures import BarFigure, BarSeries, CurveFigure, Panel
 from anmrehab.report.tables import Column, Table
 
@@ -85,12 +86,12 @@ def r2_per_axis(target, pred) -> float:
     return float(r2.mean())
 
 
-def targets(scale: Scale) -> list[str]:
+def targets(scale: WorldScale) -> list[str]:
     allowed = scale.allowed()
     return [c for c in world.combos() if allowed is None or c in allowed]
 
 
-def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+def specs(scale: WorldScale, seeds: list[int]) -> list[RunSpec]:
     params = scale.params()
     snaps = tuple(sorted({scale.report_cycle, scale.perpetual_cycles}))
     return [
@@ -106,7 +107,7 @@ def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
     ]
 
 
-def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+def per_seed(records: dict, scale: WorldScale, seeds: list[int]) -> pd.DataFrame:
     rows = []
     rc, fc = str(scale.report_cycle), str(scale.perpetual_cycles)
     for c in targets(scale):
@@ -137,7 +138,7 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResult:
     ps = per_seed(records, scale, seeds)
     summ = summarise(ps, ["target"], MEASURES)
     const = ps.groupby("target", sort=False)["best_constant"].first()
@@ -226,7 +227,7 @@ def _findings(summ: pd.DataFrame) -> list[str]:
     return out
 
 
-def _curves(records: dict, scale: Scale, seeds: list[int], summ: pd.DataFrame) -> CurveFigure:
+def _curves(records: dict, scale: WorldScale, seeds: list[int], summ: pd.DataFrame) -> CurveFigure:
     panels = []
     for c, bc in zip(summ["target"], summ["best_constant"], strict=True):
         hs = [

@@ -1,211 +1,131 @@
-"""The Artificial World reproduction (Tables 3–11): plan the runs, run them, tabulate.
+"""The Artificial World reproduction (Tables 3–11): the plan, the tables, the report.
 
-:func:`plan` lists every run of every experiment for a scale and seeds; :func:`open_folder`
-checks the run folder's ``manifest.json`` (a folder made with other settings is refused);
-:func:`run` executes what is not yet recorded through an executor; :func:`results` turns the
-records into tables and figures; :func:`finish` completes the manifest. ``anmrehab reproduce
-world`` is these five calls plus a progress bar and :func:`anmrehab.report.markdown.write_report`.
+:func:`plan` lists every run of every experiment for a scale and seeds; :func:`results` turns
+the records into tables and figures; :func:`write_report` writes them with the world's header;
+:func:`reproduce_world` is all of it through :func:`anmrehab.experiments.framework.run.run_plan`
+(the run folder is checked, resumed and finished there), which ``anmrehab reproduce world``
+calls.
 """
 
 from __future__ import annotations
 
-import datetime as _dt
-import hashlib
-import json
-import os
-import platform
-import time
-from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
-from anmrehab import __version__
-from anmrehab.anm import ANMParams
-from anmrehab.atomic import atomic_write_json
-from anmrehab.errors import OptionError
 from anmrehab.experiments import adaptive, cross_task, perpetual, transfer
-from anmrehab.experiments.runs import RECORD_FORMAT, RunSpec, RunStore, run_plan
-from anmrehab.experiments.scales import Scale, get_scale
+from anmrehab.experiments.framework.plan import RunPlan, seed_list
+from anmrehab.experiments.framework.run import Outcome, run_plan
+from anmrehab.experiments.framework.store import run_specs
+from anmrehab.experiments.scales import SCALES, WorldScale
+from anmrehab.report.document import Report, fmt_seconds
+from anmrehab.report.document import write_report as write_document
 
-__all__ = ["EXPERIMENTS", "Plan", "finish", "machine", "open_folder", "plan", "results", "run"]
+__all__ = [
+    "COMMAND",
+    "EXPERIMENTS",
+    "READING",
+    "header_lines",
+    "plan",
+    "reproduce_world",
+    "results",
+    "run",
+    "write_report",
+]
 
 #: The experiment modules, in report order.
 EXPERIMENTS = (perpetual, adaptive, transfer, cross_task)
-MANIFEST = "manifest.json"
-RUNS = "runs"
+COMMAND = "anmrehab reproduce world"
 
 
-@dataclass
-class Plan:
-    out: Path
-    scale: Scale
-    seeds: list[int]
-    params: ANMParams
-    specs: list[RunSpec] = field(default_factory=list)
-
-    def settings(self) -> dict:
-        """What a run folder's results depend on; resuming requires all of it to match."""
-        return {
-            "anmrehab_version": __version__,
-            "record_format": RECORD_FORMAT,
-            "dataset": "world",
-            "scale": self.scale.to_dict(),
-            "seeds": list(self.seeds),
-            "params": self.params.to_dict(),
-            "params_digest": self.params.digest(),
-        }
-
-    def settings_digest(self) -> str:
-        blob = json.dumps(self.settings(), sort_keys=True).encode()
-        return hashlib.sha256(blob).hexdigest()[:16]
-
-    @property
-    def store(self) -> RunStore:
-        return RunStore(self.out / RUNS)
-
-    @property
-    def cycles(self) -> int:
-        return sum(s.cycles for s in self.specs)
-
-
-def plan(scale: str | Scale, seeds: int, out: str | Path) -> Plan:
+def plan(scale: str | WorldScale, seeds: int, out: str | Path) -> RunPlan:
     """Every run of Tables 3–11 at ``scale`` for seeds ``0 .. seeds − 1``."""
-    sc = get_scale(scale) if isinstance(scale, str) else scale
-    if isinstance(seeds, bool) or int(seeds) < 1:
-        raise OptionError(f"--seeds must be an integer ≥ 1, got {seeds!r}")
-    seed_list = list(range(int(seeds)))
-    p = Plan(Path(out), sc, seed_list, sc.params())
+    sc = SCALES.get_scale(scale)
+    seed_ids = seed_list(seeds)
+    p = RunPlan(COMMAND, Path(out), sc, seed_ids, sc.params(), identity={"dataset": "world"})
     for mod in EXPERIMENTS:
-        p.specs += mod.specs(sc, seed_list)
+        p.specs += mod.specs(sc, seed_ids)
     return p
 
 
-def machine() -> dict:
-    """The machine the results came from."""
-    cpu = platform.processor() or ""
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    import numba
-    import numpy
-
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover
-        cores = os.cpu_count()
-    return {
-        "platform": platform.platform(),
-        "cpu": cpu,
-        "cores": cores,
-        "python": platform.python_version(),
-        "numpy": numpy.__version__,
-        "numba": numba.__version__,
-    }
-
-
-def _diff(old: dict, new: dict, prefix: str = "") -> list[str]:
-    out = []
-    for k in sorted(set(old) | set(new)):
-        a, b = old.get(k), new.get(k)
-        if isinstance(a, dict) and isinstance(b, dict):
-            out += _diff(a, b, f"{prefix}{k}.")
-        elif a != b:
-            out.append(f"{prefix}{k}: {a!r} there, {b!r} now")
-    return out
-
-
-def open_folder(p: Plan, *, executor: str = "") -> dict:
-    """Check (or start) the run folder's manifest; return the manifest to update.
-
-    Raises :class:`OptionError` if the folder holds results made with other settings (another
-    scale, other seeds or parameters, another anmrehab version) or runs without a manifest.
-    """
-    out = p.out
-    if out.exists() and not out.is_dir():
-        raise OptionError(f"--out {out}: is a file; give a folder (it is created if missing)")
-    path = out / MANIFEST
-    now = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-    if path.is_file():
-        try:
-            old = json.loads(path.read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise OptionError(
-                f"{path}: unreadable manifest ({exc}); use a new --out folder"
-            ) from None
-        if old.get("settings") != p.settings():
-            diffs = _diff(old.get("settings", {}), p.settings())
-            raise OptionError(
-                f"--out {out}: holds results made with other settings ({'; '.join(diffs[:3])}"
-                f"{'; …' if len(diffs) > 3 else ''}); refusing to mix them: use another "
-                f"--out folder or the same options"
-            )
-        manifest = old
-    elif (out / RUNS).exists():
-        raise OptionError(
-            f"--out {out}: has a runs/ folder but no {MANIFEST}; refusing to "
-            f"mix unknown results: use another --out folder"
-        )
-    else:
-        manifest = {
-            "format": 1,
-            "command": "anmrehab reproduce world",
-            "settings": p.settings(),
-            "settings_digest": p.settings_digest(),
-            "started": now,
-            "invocations": [],
-        }
-    manifest["status"] = "running"
-    manifest["runs_total"] = len(p.specs)
-    manifest["cycles_total"] = p.cycles
-    manifest["machine"] = machine()
-    manifest["invocations"].append({"started": now, "executor": executor})
-    out.mkdir(parents=True, exist_ok=True)
-    atomic_write_json(path, manifest)
-    return manifest
-
-
-def run(p: Plan, executor, progress=None) -> dict[str, dict]:
-    """Execute every run of ``p`` not yet recorded in its folder; return all records.
-
-    ``progress(done, total, cycles_done, cycles_total)`` is called at the start and after each
-    finished run.
-    """
-    return run_plan(p.specs, executor, p.store, progress, total=p.cycles)
-
-
-def results(p: Plan, records: dict) -> list:
+def results(p: RunPlan, records: dict) -> list:
     """The tables and figures of every experiment (``ExperimentResult`` per experiment)."""
     return [mod.tables(records, p.scale, p.seeds) for mod in EXPERIMENTS]
 
 
-def finish(p: Plan, manifest: dict, records: dict, *, wall_time_s: float, executed: int) -> dict:
-    """Complete the manifest: status, this invocation's wall time, the runs' compute time."""
-    now = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-    inv = manifest["invocations"][-1]
-    inv.update({"finished": now, "wall_time_s": round(wall_time_s, 2), "runs_executed": executed})
-    manifest["status"] = "done"
-    manifest["finished"] = now
-    manifest["wall_time_s"] = round(
-        sum(i.get("wall_time_s", 0.0) for i in manifest["invocations"]), 2
-    )
-    manifest["run_time_s"] = round(sum(r.get("elapsed_s", 0.0) for r in records.values()), 2)
-    atomic_write_json(p.out / MANIFEST, manifest)
-    return manifest
+def run(p: RunPlan, executor, progress=None) -> dict[str, dict]:
+    """Execute every run of ``p`` not yet recorded in its folder; return all records (no
+    manifest, no tables: :func:`reproduce_world` does the whole reproduction)."""
+    return run_specs(p.specs, executor, p.store, progress, priority=p.priority)
 
 
-def reproduce_world(scale: str, seeds: int, out: str | Path, executor, progress=None):
-    """Plan, check the folder, run, tabulate: ``(plan, records, results, manifest)``."""
-    t0 = time.perf_counter()
-    p = plan(scale, seeds, out)
-    manifest = open_folder(p, executor=getattr(executor, "description", ""))
-    before = sum(p.store.path(s).is_file() for s in p.specs)
-    records = run(p, executor, progress)
-    res = results(p, records)
-    manifest = finish(
-        p, manifest, records, wall_time_s=time.perf_counter() - t0, executed=len(p.specs) - before
-    )
-    return p, records, res, manifest
+def header_lines(manifest: dict) -> list[str]:
+    """Where the numbers came from: version, scale, seeds, machine, times (Markdown lines)."""
+    st = manifest.get("settings", {})
+    sc = st.get("scale", {})
+    m = manifest.get("machine", {})
+    inv = manifest.get("invocations", [{}])[-1]
+    seeds = st.get("seeds", [])
+    lines = [
+        f"- anmrehab {st.get('anmrehab_version', '?')}, scale **{sc.get('name', '?')}** "
+        f"({sc.get('description', '')}), {len(seeds)} seeds ({', '.join(map(str, seeds))}).",
+        f"- Command: `{COMMAND} --scale {sc.get('name', '?')} --seeds "
+        f"{len(seeds)} --out DIR`; executor: {inv.get('executor', '?')}.",
+        f"- Machine: {m.get('cpu', '?')}, {m.get('cores', '?')} cores, {m.get('platform', '?')}, "
+        f"Python {m.get('python', '?')}, numpy {m.get('numpy', '?')}, numba {m.get('numba', '?')}.",
+        f"- Runs: {manifest.get('runs_total', '?')} ({manifest.get('cycles_total', 0):,} "
+        f"learning cycles); wall time {fmt_seconds(manifest.get('wall_time_s'))}, run time "
+        f"summed over runs {fmt_seconds(manifest.get('run_time_s'))}.",
+        f"- Cycle counts: Table 3 runs {sc.get('perpetual_cycles')} cycles, read at "
+        f"{sc.get('report_cycle')}; adaptive stages {sc.get('adaptive_cycles')} cycles each; "
+        f"transfer source {sc.get('transfer_source_cycles')} and target "
+        f"{sc.get('transfer_cycles')} cycles; cross-task source {sc.get('cross_source_cycles')} "
+        f"cycles, read {sc.get('cross_cycles')} cycle after the switch.",
+        f"- ANM parameters (digest `{st.get('params_digest', '?')}`): "
+        + ", ".join(f"`{k}={v}`" for k, v in st.get("params", {}).items())
+        + ".",
+    ]
+    if sc.get("overrides"):
+        lines.append(
+            "- Overrides at this scale: "
+            + ", ".join(f"`{k}={v}`" for k, v in sc["overrides"].items())
+            + "."
+        )
+    return lines
+
+
+READING = [
+    "Ours: the median across seeds with the inter-quartile range in brackets; the paper: its "
+    "single run, in the column marked (paper).",
+    "DTW (Eq. 3) is the sum of the per-axis DTWs of the fingertip's x, y and z. Ours is in "
+    "metres on our MuJoCo arm; the paper's V-REP units are not stated and its arm differs, so "
+    "raw DTWs are not comparable across the two. Improvement rates, R² and rankings are.",
+    "Best-constant DTW: the DTW of the best flat line (every point at the target's per-axis "
+    "median, docs/model.md §9). An improvement rate measured from a random start says little "
+    "unless the result is also well below this floor.",
+]
+
+#: How the world report looks: ``report.md`` and ``report.html``.
+REPORT = Report(
+    title="Artificial World reproduction: Tables 3–11", header=header_lines, reading=READING
+)
+
+
+def write_report(out, sections, manifest: dict, *, figures: bool = True) -> list[Path]:
+    """Write every table (CSV, Markdown), figure (PNG), ``report.md`` and ``report.html``."""
+    return write_document(out, sections, manifest, REPORT, figures=figures)
+
+
+def reproduce_world(
+    scale: str | WorldScale,
+    seeds: int,
+    out: str | Path,
+    executor,
+    progress=None,
+    *,
+    report: bool = False,
+    figures: bool = True,
+) -> Outcome:
+    """Plan, check the folder, run, tabulate (and with ``report`` write the report):
+    ``(plan, records, results, manifest)``, with ``.executed`` and ``.written`` besides."""
+    writer = partial(write_report, figures=figures) if report else None
+    return run_plan(plan(scale, seeds, out), executor, results, progress=progress, report=writer)

@@ -16,18 +16,17 @@ cycles of a reduced ANM on a subset of the movements.
 
 from __future__ import annotations
 
-import difflib
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
-from anmrehab.anm import ANMParams
 from anmrehab.errors import OptionError
+from anmrehab.experiments.framework.scale import Scale, ScaleRegistry
 
-__all__ = ["SCALES", "Scale", "get_scale"]
+__all__ = ["SCALES", "WorldScale", "get_scale"]
 
 
 @dataclass(frozen=True)
-class Scale:
-    """Cycle counts, movements and ANM overrides of one reproduction scale."""
+class WorldScale(Scale):
+    """Cycle counts, movements and ANM overrides of one Artificial World scale."""
 
     name: str
     description: str
@@ -61,75 +60,63 @@ class Scale:
                 "perpetual_cycles ≥ transfer_source_cycles + transfer_cycles"
             )
 
-    def params(self) -> ANMParams:
-        """The ANM parameters: the code's current defaults with this scale's overrides."""
-        return ANMParams().replace(**dict(self.overrides))
-
     def allowed(self) -> set[str] | None:
         return None if self.combos is None else set(self.combos)
 
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["combos"] = None if self.combos is None else list(self.combos)
-        d["overrides"] = {k: v for k, v in self.overrides}
-        return d
 
-
-SCALES: dict[str, Scale] = {
-    "smoke": Scale(
-        name="smoke",
-        description="seconds, for tests: a reduced ANM (4 subnets of 8 neurons) for a few "
-        "cycles on 7 of the 15 movements",
-        perpetual_cycles=24,
-        report_cycle=8,
-        adaptive_cycles=6,
-        transfer_source_cycles=8,
-        transfer_cycles=8,
-        cross_source_cycles=8,
-        combos=(
-            "shrug+swing+side-lift+up-lift",
-            "shrug+swing+up-lift",
-            "shrug+side-lift+up-lift",
-            "shrug+up-lift",
-            "side-lift+up-lift",
-            "shrug",
-            "up-lift",
+SCALES = ScaleRegistry(
+    [
+        WorldScale(
+            name="smoke",
+            description="seconds, for tests: a reduced ANM (4 subnets of 8 neurons) for a few "
+            "cycles on 7 of the 15 movements",
+            perpetual_cycles=24,
+            report_cycle=8,
+            adaptive_cycles=6,
+            transfer_source_cycles=8,
+            transfer_cycles=8,
+            cross_source_cycles=8,
+            combos=(
+                "shrug+swing+side-lift+up-lift",
+                "shrug+swing+up-lift",
+                "shrug+side-lift+up-lift",
+                "shrug+up-lift",
+                "side-lift+up-lift",
+                "shrug",
+                "up-lift",
+            ),
+            overrides=(
+                ("n_subnets", 4),
+                ("neurons_per_subnet", 8),
+                ("n_high_level", 4),
+                ("block", 4),
+            ),
+            default_seeds=2,
         ),
-        overrides=(("n_subnets", 4), ("neurons_per_subnet", 8), ("n_high_level", 4), ("block", 4)),
-        default_seeds=2,
-    ),
-    "quick": Scale(
-        name="quick",
-        description="a few minutes on 2 cores: every table, at a quarter of the paper's "
-        "cycle counts",
-        perpetual_cycles=500,
-        report_cycle=150,
-        adaptive_cycles=150,
-        transfer_source_cycles=200,
-        transfer_cycles=200,
-        cross_source_cycles=200,
-    ),
-    "paper": Scale(
-        name="paper",
-        description="the paper's cycle counts (600 and 2,000 for Table 3, 800 for Table 8); "
-        "600 per adaptive stage and 800 of source training where the paper is silent",
-        perpetual_cycles=2000,
-        report_cycle=600,
-        adaptive_cycles=600,
-        transfer_source_cycles=800,
-        transfer_cycles=800,
-        cross_source_cycles=800,
-    ),
-}
+        WorldScale(
+            name="quick",
+            description="a few minutes on 2 cores: every table, at a quarter of the paper's "
+            "cycle counts",
+            perpetual_cycles=500,
+            report_cycle=150,
+            adaptive_cycles=150,
+            transfer_source_cycles=200,
+            transfer_cycles=200,
+            cross_source_cycles=200,
+        ),
+        WorldScale(
+            name="paper",
+            description="the paper's cycle counts (600 and 2,000 for Table 3, 800 for Table 8); "
+            "600 per adaptive stage and 800 of source training where the paper is silent",
+            perpetual_cycles=2000,
+            report_cycle=600,
+            adaptive_cycles=600,
+            transfer_source_cycles=800,
+            transfer_cycles=800,
+            cross_source_cycles=800,
+        ),
+    ]
+)
 
-
-def get_scale(name: str) -> Scale:
-    """The scale called ``name``, or :class:`OptionError` naming the closest one."""
-    try:
-        return SCALES[name]
-    except KeyError:
-        close = difflib.get_close_matches(str(name), list(SCALES), n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise OptionError(
-            f"--scale {name!r}: unknown scale{hint} (choose from {', '.join(SCALES)})"
-        ) from None
+#: The world scale called ``name`` (:class:`OptionError` naming the closest for a typo).
+get_scale = SCALES.get_scale

@@ -32,8 +32,8 @@ from anmrehab.experiments.common import (
     summarise,
     transfer_columns,
 )
-from anmrehab.experiments.runs import RunSpec, Stage
-from anmrehab.experiments.scales import Scale
+from anmrehab.experiments.framework.spec import RunSpec, Stage
+from anmrehab.experiments.scales import WorldScale
 from anmrehab.metrics import dtw
 from anmrehab.report.figures import BarFigure, BarSeries, CurveFigure, Panel
 from anmrehab.report.tables import Column, Table
@@ -69,11 +69,11 @@ DISCUSSION = [
 ]
 
 
-def targets(scale: Scale) -> list[str]:
+def targets(scale: WorldScale) -> list[str]:
     return [c for c in perpetual.targets(scale) if c != SOURCE]
 
 
-def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+def specs(scale: WorldScale, seeds: list[int]) -> list[RunSpec]:
     params = scale.params()
     stages = [Stage(world.RANDOM, SOURCE, scale.transfer_source_cycles, label=SOURCE)]
     stages += [
@@ -92,7 +92,7 @@ def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
     ]
 
 
-def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+def per_seed(records: dict, scale: WorldScale, seeds: list[int]) -> pd.DataFrame:
     n, total = scale.transfer_cycles, scale.transfer_source_cycles + scale.transfer_cycles
     rows = []
     for s in seeds:
@@ -118,7 +118,7 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResult:
     n, src_n = scale.transfer_cycles, scale.transfer_source_cycles
     total = src_n + n
     ps = per_seed(records, scale, seeds)
@@ -226,7 +226,7 @@ def _findings(summ: pd.DataFrame, ps: pd.DataFrame, n: int, total: int) -> list[
     return out
 
 
-def _curves(records, scale: Scale, seeds, summ) -> CurveFigure:
+def _curves(records, scale: WorldScale, seeds, summ) -> CurveFigure:
     n, total = scale.transfer_cycles, scale.transfer_source_cycles + scale.transfer_cycles
     panels = []
     for c, bc in zip(summ["target"], summ["best_constant"], strict=True):

@@ -16,6 +16,7 @@ from functools import lru_cache
 import numpy as np
 
 from anmrehab.arm import movements
+from anmrehab.experiments.framework.spec import stable_hash
 from anmrehab.tasks import ArmTask
 
 __all__ = [
@@ -73,8 +74,6 @@ def _preset(name: str) -> np.ndarray:
 
 @lru_cache(maxsize=64)
 def _random(seed: int) -> np.ndarray:
-    from anmrehab.experiments.runs import stable_hash
-
     ss = np.random.SeedSequence([int(seed), stable_hash("world/random-input")])
     _, _, traj = movements.random_movement(np.random.Generator(np.random.PCG64(ss)))
     pts = np.array(traj.points)

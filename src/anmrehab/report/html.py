@@ -67,14 +67,12 @@ def render_html(
     manifest: dict,
     *,
     title: str,
-    header: list[str] | None = None,
-    reading: list[str] | None = None,
+    header: list[str],
+    reading: list[str],
     banner: str | None = None,
 ) -> str:
     """The whole report as an HTML page (``header``, ``reading`` and ``banner`` as for
     :func:`anmrehab.report.markdown.render_markdown`)."""
-    from anmrehab.report.markdown import READING, header_lines
-
     parts = [
         f"<!doctype html><html lang='en'><head><meta charset='utf-8'>"
         f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>",
@@ -83,11 +81,8 @@ def render_html(
     if banner:
         parts.append(f"<p style='color:#b00000'><b>{html.escape(banner)}</b></p>")
     parts.append("<ul>")
-    parts += [
-        f"<li>{inline(x[2:])}</li>" for x in (header_lines(manifest) if header is None else header)
-    ]
+    parts += [f"<li>{inline(x[2:])}</li>" for x in header]
     parts.append("</ul>")
-    reading = READING if reading is None else reading
     if reading:  # an empty list leaves the section out
         parts += ["<h2>How to read the tables</h2>", "<ul>"]
         parts += [f"<li>{inline(x)}</li>" for x in reading] + ["</ul>"]

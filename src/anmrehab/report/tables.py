@@ -134,11 +134,17 @@ def to_csv(frame: pd.DataFrame) -> str:
     return buf.getvalue()
 
 
-def write_table(table: Table, folder: str | Path) -> list[Path]:
-    """Write ``<id>.csv`` (summary), ``<id>_seeds.csv`` (per seed) and ``<id>.md``."""
+def write_table(table: Table, folder: str | Path, *, banner: str | None = None) -> list[Path]:
+    """Write ``<id>.csv`` (summary), ``<id>_seeds.csv`` (per seed) and ``<id>.md``.
+
+    A ``banner`` (e.g. that the data is synthetic) opens every file: a ``# banner`` line in the
+    CSVs (``pandas.read_csv(..., comment="#")`` skips it), a bold line in the Markdown.
+    """
     folder = Path(folder)
+    head_csv = f"# {banner}\n" if banner else ""
+    head_md = f"**{banner}**\n\n" if banner else ""
     return [
-        atomic_write_text(folder / f"{table.id}.csv", to_csv(table.summary)),
-        atomic_write_text(folder / f"{table.id}_seeds.csv", to_csv(table.per_seed)),
-        atomic_write_text(folder / f"{table.id}.md", to_markdown(table)),
+        atomic_write_text(folder / f"{table.id}.csv", head_csv + to_csv(table.summary)),
+        atomic_write_text(folder / f"{table.id}_seeds.csv", head_csv + to_csv(table.per_seed)),
+        atomic_write_text(folder / f"{table.id}.md", head_md + to_markdown(table)),
     ]

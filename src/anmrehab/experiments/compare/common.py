@@ -1,0 +1,106 @@
+"""What the comparison's modules share: the learners and bounds compared, the context its
+table builders read, and small helpers to read records and summarise them."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from anmrehab.anm import ANMParams
+from anmrehab.experiments import world
+from anmrehab.experiments.common import spread
+from anmrehab.experiments.framework.history import at_cycle, stage_history
+
+__all__ = [
+    "BOUNDS",
+    "COLORS",
+    "K_INTERMEDIATE",
+    "LABELS",
+    "LEARNERS",
+    "SOURCE",
+    "SUITES",
+    "Comparison",
+    "fmt_wins",
+    "learner_options",
+    "leg_at",
+    "leg_history",
+    "quant",
+    "ratio",
+]
+
+SUITES = ("world", "toronto")
+#: The learners compared, ANM first; and the bounds shown beside them.
+LEARNERS = ("anm", "random", "ga", "cmaes")
+BOUNDS = ("ik", "identity", "constant", "target")
+LABELS = {
+    "anm": "ANM",
+    "random": "random search",
+    "ga": "plain GA",
+    "cmaes": "CMA-ES",
+    "ik": "inverse kinematics",
+    "identity": "identity (input)",
+    "constant": "best constant",
+    "target": "target (check)",
+}
+COLORS = {"anm": "#d62728", "random": "#7f7f7f", "ga": "#2ca02c", "cmaes": "#1f77b4"}
+SOURCE = world.ALL4  # Table 8's source (experiments/transfer.py)
+#: Intermediate trajectories of the progressive design [paper: 2, path1 and path2].
+K_INTERMEDIATE = 2
+
+
+@dataclass
+class Comparison:
+    """The comparison's own context (``RunPlan.context``): the suite, fitness evaluations per
+    ANM cycle, the progressive pairs (name, input, target) and where the data came from."""
+
+    suite: str
+    per_cycle: int
+    pairs: list[dict] = field(default_factory=list)
+    data: dict = field(default_factory=dict)
+
+
+def learner_options(name: str, params: ANMParams) -> dict:
+    """The options each learner is built with (JSON-ready, part of every run's digest)."""
+    if name in ("anm", "random", "ga"):
+        return {"params": params.to_dict()}
+    return {}
+
+
+def record_of(records, experiment, key, seed):
+    return records.get(f"{experiment}/{key}.s{seed}")
+
+
+def leg_history(leg: dict) -> np.ndarray:
+    """The best DTW after each evaluation of one stage (a leg) of a record."""
+    return stage_history(leg)
+
+
+def leg_at(leg: dict, evals: int) -> float:
+    """Best fitness of a leg after ``evals`` evaluations (its final value past its end)."""
+    return at_cycle(leg, evals, hold=True)
+
+
+def fmt_wins(v) -> str:
+    v = np.asarray(v, bool)
+    return f"{int(v.sum())}/{v.size}"
+
+
+def ratio(a: float, b: float) -> float:
+    return a / b if b > 0 and math.isfinite(a) else math.nan
+
+
+def quant(frame: pd.DataFrame, keys: list[str], cols: list[str]) -> pd.DataFrame:
+    """One row per ``keys`` group: ``n`` and each column's median, q25 and q75."""
+    rows = []
+    for kv, g in frame.groupby(keys, sort=False):
+        kv = kv if isinstance(kv, tuple) else (kv,)
+        row = dict(zip(keys, kv, strict=True))
+        row["n"] = len(g)
+        for c in cols:
+            s = spread(g[c].tolist())
+            row[c], row[f"{c}_q25"], row[f"{c}_q75"] = s["median"], s["q25"], s["q75"]
+        rows.append(row)
+    return pd.DataFrame(rows)

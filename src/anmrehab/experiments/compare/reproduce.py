@@ -1,0 +1,143 @@
+"""The comparison from options to report: :func:`plan`, :func:`write_report` and
+:func:`compare`, which ``anmrehab compare`` calls."""
+
+from __future__ import annotations
+
+import difflib
+from functools import partial
+from pathlib import Path
+
+from anmrehab.errors import OptionError
+from anmrehab.experiments.compare.common import BOUNDS, LEARNERS, SUITES, Comparison
+from anmrehab.experiments.compare.data import toronto_pairs
+from anmrehab.experiments.compare.scales import SCALES, CompareScale, evals_per_cycle
+from anmrehab.experiments.compare.sections import results
+from anmrehab.experiments.compare.specs import (
+    progressive_specs,
+    toronto_bound_specs,
+    weight,
+    world_pairs,
+    world_specs,
+)
+from anmrehab.experiments.framework.plan import RunPlan, seed_list
+from anmrehab.experiments.framework.run import Outcome, run_plan
+from anmrehab.experiments.framework.store import run_specs
+from anmrehab.report.document import Report
+from anmrehab.report.document import write_report as write_document
+
+__all__ = ["COMMAND", "compare", "header_lines", "plan", "run", "write_report"]
+
+COMMAND = "anmrehab compare"
+
+
+def _priority(spec) -> float:
+    return -weight(spec)
+
+
+def plan(
+    suite: str, scale: str | CompareScale, seeds: int, out, *, data: str | None = None
+) -> RunPlan:
+    """Every run of the comparison for ``suite`` at ``scale`` and seeds ``0 .. seeds − 1``."""
+    if suite not in SUITES:
+        close = difflib.get_close_matches(str(suite), SUITES, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise OptionError(f"--suite {suite!r}: unknown suite{hint} (choose from world, toronto)")
+    sc = SCALES.get_scale(scale)
+    seed_ids = seed_list(seeds)
+    if suite == "world" and data is not None:
+        raise OptionError("--data is for --suite toronto (a TRSP folder); the world suite has none")
+    params = sc.params()
+    ctx = Comparison(suite, evals_per_cycle(params))
+    p = RunPlan(
+        COMMAND,
+        Path(out),
+        sc,
+        seed_ids,
+        params,
+        identity={"suite": suite},
+        units="evals",
+        context=ctx,
+        priority=_priority,
+    )
+    if suite == "world":
+        ctx.data = {"source": "Artificial World (built in)"}
+        ctx.pairs = world_pairs(p)
+        p.specs = world_specs(p) + progressive_specs(p, "arm", None)
+    else:
+        ctx.pairs, bounds, ctx.data = toronto_pairs(sc, data)
+        ctx.data["pairs"] = [x["name"] for x in ctx.pairs]
+        ctx.data["bounds"] = bounds.tolist()
+        p.specs = progressive_specs(p, "cartesian", bounds) + toronto_bound_specs(p, bounds)
+    p.extra = {
+        "evals_per_cycle": ctx.per_cycle,
+        "learners": list(LEARNERS),
+        "bounds": list(BOUNDS),
+        "data": ctx.data,
+    }
+    return p
+
+
+def run(p: RunPlan, executor, progress=None) -> dict[str, dict]:
+    """Execute every run not yet in ``DIR/runs``, most expensive first; return all records."""
+    return run_specs(p.specs, executor, p.store, progress, priority=p.priority)
+
+
+def header_lines(manifest: dict) -> list[str]:
+    st = manifest.get("settings", {})
+    sc = st.get("scale", {})
+    m = manifest.get("machine", {})
+    inv = manifest.get("invocations", [{}])[-1]
+    seeds = st.get("seeds", [])
+    per = st.get("evals_per_cycle", 8)
+    data = st.get("data", {})
+    lines = [
+        f"- anmrehab {st.get('anmrehab_version', '?')}, suite **{st.get('suite', '?')}**, "
+        f"scale **{sc.get('name', '?')}** ({sc.get('description', '')}), {len(seeds)} seeds.",
+        f"- Command: `anmrehab compare --suite {st.get('suite', '?')} --scale "
+        f"{sc.get('name', '?')} --seeds {len(seeds)} --out DIR`; executor: "
+        f"{inv.get('executor', '?')}.",
+        f"- Budgets in fitness evaluations, {per} per ANM cycle: "
+        + (
+            f"world runs {sc.get('world_cycles', 0) * per:,}; transfer source "
+            f"{sc.get('source_cycles', 0) * per:,} and target "
+            f"{sc.get('target_cycles', 0) * per:,}; "
+            if st.get("suite") == "world"
+            else ""
+        )
+        + f"direct runs and the progressive stages together "
+        f"{sc.get('progressive_cycles', 0) * per:,}.",
+        f"- Data: {data.get('source', '?')}"
+        + (" (**synthetic**: not the real TRSP data)" if data.get("synthetic") else "")
+        + ".",
+        f"- Machine: {m.get('cpu', '?')}, {m.get('cores', '?')} cores; wall time "
+        f"{manifest.get('wall_time_s', '?')} s, run time summed over runs "
+        f"{manifest.get('run_time_s', '?')} s ({manifest.get('runs_total', '?')} runs).",
+        f"- ANM parameters digest `{st.get('params_digest', '?')}`"
+        + (
+            "; overrides: " + ", ".join(f"`{k}={v}`" for k, v in sc["overrides"].items())
+            if sc.get("overrides")
+            else " (the defaults)"
+        )
+        + ".",
+    ]
+    return lines
+
+
+def write_report(out, sections, manifest: dict, *, figures: bool = True) -> list[Path]:
+    """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``compare.md`` and
+    ``compare.html`` to ``out``."""
+    suite = manifest.get("settings", {}).get("suite", "?")
+    title = f"Baselines: the ANM against random search, a plain GA and CMA-ES ({suite})"
+    report = Report(title=title, header=header_lines, reading=[], stem="compare")
+    return write_document(out, sections, manifest, report, figures=figures)
+
+
+def compare(
+    suite, scale, seeds, out, executor, *, data=None, progress=None, report: bool = False,
+    figures: bool = True,
+) -> Outcome:  # fmt: skip
+    """Plan, check the folder, run, tabulate (and with ``report`` write the report):
+    ``(plan, records, sections, manifest)``, with ``.executed`` and ``.written`` besides."""
+    writer = partial(write_report, figures=figures) if report else None
+    p = plan(suite, scale, seeds, out, data=data)
+    return run_plan(p, executor, results, progress=progress, report=writer)

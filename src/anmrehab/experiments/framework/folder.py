@@ -1,0 +1,133 @@
+"""The run folder: ``manifest.json`` beside ``runs/``, opened, checked, resumed and finished.
+
+:func:`open_folder` starts a folder's manifest, or checks that the one already there was made
+with the same settings (a folder made with other settings, another anmrehab version or from
+other data is refused with the difference named; so is a ``runs/`` folder without a manifest).
+:func:`finish` completes it: status, this invocation's wall time, the runs' compute time.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+import platform
+
+import numba
+import numpy
+
+from anmrehab.atomic import atomic_write_json
+from anmrehab.errors import OptionError
+from anmrehab.experiments.framework.plan import RUNS, RunPlan
+
+__all__ = ["MANIFEST", "finish", "machine", "open_folder"]
+
+MANIFEST = "manifest.json"
+
+
+def machine() -> dict:
+    """The machine the results came from."""
+    cpu = platform.processor() or ""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover
+        cores = os.cpu_count()
+    return {
+        "platform": platform.platform(),
+        "cpu": cpu,
+        "cores": cores,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "numba": numba.__version__,
+    }
+
+
+def _now() -> str:
+    return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+
+
+def _diff(old: dict, new: dict, prefix: str = "") -> list[str]:
+    out = []
+    for k in sorted(set(old) | set(new)):
+        a, b = old.get(k), new.get(k)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out += _diff(a, b, f"{prefix}{k}.")
+        elif a != b:
+            out.append(f"{prefix}{k}: {a!r} there, {b!r} now")
+    return out
+
+
+def open_folder(p: RunPlan, *, executor: str = "") -> dict:
+    """Check (or start) the run folder's manifest; return the manifest to update.
+
+    Raises :class:`OptionError` if the folder holds results made with other settings (another
+    scale, other seeds, parameters or data, another anmrehab version) or runs without a
+    manifest.
+    """
+    out = p.out
+    if out.exists() and not out.is_dir():
+        raise OptionError(f"--out {out}: is a file; give a folder (it is created if missing)")
+    path = out / MANIFEST
+    now = _now()
+    settings = p.settings()
+    if path.is_file():
+        try:
+            old = json.loads(path.read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise OptionError(
+                f"{path}: unreadable manifest ({exc}); use a new --out folder"
+            ) from None
+        if old.get("settings") != settings:
+            diffs = _diff(old.get("settings", {}), settings)
+            raise OptionError(
+                f"--out {out}: holds results made with other settings ({'; '.join(diffs[:3])}"
+                f"{'; …' if len(diffs) > 3 else ''}); refusing to mix them: use another "
+                f"--out folder or the same options"
+            )
+        manifest = old
+    elif (out / RUNS).exists():
+        raise OptionError(
+            f"--out {out}: has a runs/ folder but no {MANIFEST}; refusing to "
+            f"mix unknown results: use another --out folder"
+        )
+    else:
+        manifest = {
+            "format": 1,
+            "command": p.command,
+            "settings": settings,
+            "settings_digest": p.settings_digest(),
+            "started": now,
+            "invocations": [],
+        }
+    manifest["status"] = "running"
+    manifest["runs_total"] = len(p.specs)
+    manifest[f"{p.units}_total"] = p.total
+    manifest["machine"] = machine()
+    manifest.update(p.manifest_extra)
+    manifest["invocations"].append({"started": now, "executor": executor})
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write_json(path, manifest)
+    return manifest
+
+
+def finish(p: RunPlan, manifest: dict, records: dict, *, wall_time_s: float, executed: int) -> dict:
+    """Complete the manifest: status, this invocation's wall time, the runs' compute time."""
+    now = _now()
+    inv = manifest["invocations"][-1]
+    inv.update({"finished": now, "wall_time_s": round(wall_time_s, 2), "runs_executed": executed})
+    manifest["status"] = "done"
+    manifest["finished"] = now
+    manifest["wall_time_s"] = round(
+        sum(i.get("wall_time_s", 0.0) for i in manifest["invocations"]), 2
+    )
+    manifest["run_time_s"] = round(sum(r.get("elapsed_s", 0.0) for r in records.values()), 2)
+    atomic_write_json(p.out / MANIFEST, manifest)
+    return manifest

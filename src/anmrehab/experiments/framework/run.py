@@ -1,0 +1,69 @@
+"""One reproduction from plan to report: :func:`run_plan`.
+
+Open (or check and resume) the run folder, execute every run not yet recorded, turn the
+records into tables and figures, and finish the manifest; with ``report`` also write the
+report and finish the manifest again, so that its wall time covers the report too. Every
+entry point (``reproduce_world``, ``reproduce_toronto``, ``compare``) is this call with its
+experiment's plan, table builders and report.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from anmrehab.experiments.framework.folder import finish, open_folder
+from anmrehab.experiments.framework.plan import RunPlan
+from anmrehab.experiments.framework.store import run_specs
+
+__all__ = ["Outcome", "run_plan"]
+
+
+@dataclass
+class Outcome:
+    """What a reproduction returns; unpacks as ``plan, records, results, manifest``."""
+
+    plan: RunPlan
+    records: dict
+    results: list
+    manifest: dict
+    executed: int = 0  # runs executed by this call (the others were recorded already)
+    written: list[Path] = field(default_factory=list)  # the report's files, if written
+
+    def __iter__(self):
+        return iter((self.plan, self.records, self.results, self.manifest))
+
+
+def run_plan(
+    plan: RunPlan,
+    executor,
+    tabulate: Callable[[RunPlan, dict], list],
+    *,
+    progress: Callable[[int, int, int, int], None] | None = None,
+    report: Callable[[Path, list, dict], list[Path]] | None = None,
+) -> Outcome:
+    """Run ``plan`` through ``executor`` and tabulate it (see the module docstring).
+
+    ``tabulate(plan, records)`` returns the sections (``ExperimentResult`` s);
+    ``report(out, sections, manifest)`` writes them and returns the files written.
+    ``progress(runs_done, runs_total, budget_done, budget_total)`` is called at the start and
+    after each finished run.
+    """
+    t0 = time.perf_counter()
+    manifest = open_folder(plan, executor=getattr(executor, "description", ""))
+    before = plan.store.recorded(plan.specs)
+    records = run_specs(plan.specs, executor, plan.store, progress, priority=plan.priority)
+    sections = tabulate(plan, records)
+    executed = len(plan.specs) - before
+    manifest = finish(
+        plan, manifest, records, wall_time_s=time.perf_counter() - t0, executed=executed
+    )
+    written: list[Path] = []
+    if report is not None:
+        written = report(plan.out, sections, manifest)
+        manifest = finish(
+            plan, manifest, records, wall_time_s=time.perf_counter() - t0, executed=executed
+        )
+    return Outcome(plan, records, sections, manifest, executed, written)

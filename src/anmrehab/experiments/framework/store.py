@@ -1,0 +1,105 @@
+"""Finished runs on disk, and running the rest: :class:`RunStore` and :func:`run_specs`.
+
+:class:`RunStore` keeps one JSON record per finished run, ``<root>/<experiment>/<key>.s<seed>
+.json``, written atomically, so an interrupted reproduction resumes where it stopped. A record
+made from another spec (other parameters, stages or version) is refused, never mixed in.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+from anmrehab import __version__
+from anmrehab.atomic import atomic_write_json
+from anmrehab.errors import OptionError
+from anmrehab.experiments.framework.chain import RECORD_FORMAT, execute
+from anmrehab.experiments.framework.spec import RunSpec
+
+__all__ = ["RunStore", "run_specs"]
+
+
+class RunStore:
+    """Finished runs under ``root`` (``root/<experiment>/<key>.s<seed>.json``)."""
+
+    def __init__(self, root: str | Path):
+        self.root = Path(root)
+
+    def path(self, spec: RunSpec) -> Path:
+        return self.root / spec.experiment / f"{spec.key}.s{int(spec.seed)}.json"
+
+    def load(self, spec: RunSpec) -> dict | None:
+        """The stored record of ``spec``, or None if it has not finished.
+
+        A record that exists but belongs to another spec (other parameters, stages or
+        version) raises :class:`OptionError`: results made with other settings are never mixed.
+        """
+        p = self.path(spec)
+        if not p.is_file():
+            return None
+        try:
+            rec = json.loads(p.read_text())
+        except (OSError, json.JSONDecodeError):
+            return None  # unreadable: run it again (records are written atomically)
+        if (
+            rec.get("format") != RECORD_FORMAT
+            or rec.get("spec_digest") != spec.digest()
+            or rec.get("version") != __version__
+        ):
+            raise OptionError(
+                f"{p}: this finished run was made with other settings or another anmrehab "
+                f"version ({rec.get('version')}); use a new --out folder or delete the old one"
+            )
+        return rec
+
+    def save(self, spec: RunSpec, record: dict) -> Path:
+        return atomic_write_json(self.path(spec), record, indent=None)
+
+    def recorded(self, specs: Iterable[RunSpec]) -> int:
+        """How many of ``specs`` have a record file."""
+        return sum(self.path(s).is_file() for s in specs)
+
+
+def run_specs(
+    specs: Iterable[RunSpec],
+    executor,
+    store: RunStore | None = None,
+    progress: Callable[[int, int, int, int], None] | None = None,
+    *,
+    priority: Callable[[RunSpec], float] | None = None,
+) -> dict[str, dict]:
+    """Execute every spec not already in ``store``; return ``{spec.name: record}``.
+
+    Runs go to ``executor`` (see :mod:`anmrehab.parallel`) in order of ``priority(spec)``
+    (default: the longest first, ``-spec.budget``). Each finished run is written to ``store``
+    at once, so an interruption loses only the runs in flight. ``progress(runs_done,
+    runs_total, budget_done, budget_total)`` is called once at the start and after each run;
+    the budget counts the specs' budgets (cycles or evaluations), the recorded runs' included.
+    """
+    specs = list(specs)
+    names = [s.name for s in specs]
+    if len(set(names)) != len(names):
+        dup = sorted({n for n in names if names.count(n) > 1})
+        raise OptionError(f"duplicate run names: {dup[:3]}")
+    records: dict[str, dict] = {}
+    todo = []
+    for s in specs:
+        rec = store.load(s) if store is not None else None
+        if rec is None:
+            todo.append(s)
+        else:
+            records[s.name] = rec
+    total = sum(s.budget for s in specs)
+    done = sum(s.budget for s in specs if s.name in records)
+    if progress is not None:
+        progress(len(records), len(specs), done, total)
+    todo.sort(key=lambda s: (-s.budget if priority is None else priority(s), s.name))
+    for spec, rec in executor.map_unordered(execute, todo):
+        if store is not None:
+            store.save(spec, rec)
+        records[spec.name] = rec
+        done += spec.budget
+        if progress is not None:
+            progress(len(records), len(specs), done, total)
+    return {n: records[n] for n in names}

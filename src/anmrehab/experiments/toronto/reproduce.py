@@ -1,0 +1,179 @@
+"""The Toronto reproduction (Tables 12–19, 22–25): the plan, the tables, the report.
+
+The same run folder as ``reproduce world``: ``manifest.json`` (settings; a folder made with
+other settings or other data is refused), ``runs/<experiment>/<key>.s<seed>.json`` (one record
+per finished run, so an interrupted reproduction resumes), and per table a CSV, a per-seed CSV
+and a Markdown table, PNG figures, ``report.md`` and ``report.html``. From synthetic data
+every one of them says so: a first line ``# SYNTHETIC DATA: …`` in each CSV, a bold first line
+in each Markdown file and report, ``SYNTHETIC DATA —`` in each figure's title, and
+``"synthetic": true`` in the manifest.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+from pathlib import Path
+
+from anmrehab.experiments.framework.plan import RunPlan, seed_list
+from anmrehab.experiments.framework.run import Outcome, run_plan
+from anmrehab.experiments.framework.store import run_specs
+from anmrehab.experiments.toronto import adaptive, progressive
+from anmrehab.experiments.toronto.data import TorontoData, banner
+from anmrehab.experiments.toronto.scales import SCALES, TorontoScale
+from anmrehab.report.document import Report, fmt_seconds
+from anmrehab.report.document import write_report as write_document
+
+__all__ = [
+    "COMMAND",
+    "EXPERIMENTS",
+    "READING",
+    "header_lines",
+    "plan",
+    "reproduce_toronto",
+    "results",
+    "run",
+    "write_report",
+]
+
+EXPERIMENTS = (adaptive, progressive)
+COMMAND = "anmrehab reproduce toronto"
+
+
+def plan(scale: str | TorontoScale, seeds: int, out, data: TorontoData) -> RunPlan:
+    """Every run of Tables 12–19 and 22–25 at ``scale`` for seeds ``0 .. seeds − 1``."""
+    sc = SCALES.get_scale(scale)
+    seed_ids = seed_list(seeds)
+    info = data.info
+    identity = {
+        "dataset": "toronto",
+        "data": {
+            "synthetic": bool(info.get("synthetic")),
+            "synthetic_info": info.get("synthetic_info"),
+            "digest": data.digest(),
+        },
+        "bounds_scope": data.bounds_scope,
+    }
+    p = RunPlan(
+        COMMAND,
+        Path(out),
+        sc,
+        seed_ids,
+        sc.params(),
+        identity=identity,
+        manifest_extra={"synthetic": bool(info.get("synthetic")), "source": info.get("source")},
+        context=data,
+    )
+    for mod in EXPERIMENTS:
+        p.specs += mod.specs(data, sc, seed_ids)
+    return p
+
+
+def run(p: RunPlan, executor, progress=None) -> dict[str, dict]:
+    """Execute every run not yet recorded; return all records (no manifest, no tables)."""
+    return run_specs(p.specs, executor, p.store, progress, priority=p.priority)
+
+
+def results(p: RunPlan, records: dict) -> list:
+    """The tables and figures of both experiments (one ``ExperimentResult`` each)."""
+    return [mod.tables(records, p.context, p.scale, p.seeds) for mod in EXPERIMENTS]
+
+
+def header_lines(manifest: dict) -> list[str]:
+    """Where the numbers came from (Markdown list items)."""
+    st = manifest.get("settings", {})
+    sc = st.get("scale", {})
+    stop = sc.get("stop", {})
+    m = manifest.get("machine", {})
+    inv = manifest.get("invocations", [{}])[-1]
+    seeds = st.get("seeds", [])
+    data = st.get("data", {})
+    lines = [
+        f"- anmrehab {st.get('anmrehab_version', '?')}, scale **{sc.get('name', '?')}** "
+        f"({sc.get('description', '')}), {len(seeds)} seeds ({', '.join(map(str, seeds))}).",
+        f"- Command: `{COMMAND} --scale {sc.get('name', '?')} --seeds {len(seeds)} "
+        f"--out DIR`; executor: {inv.get('executor', '?')}.",
+        f"- Data: {manifest.get('source', '?')}; "
+        + ("**synthetic**" if data.get("synthetic") else "real recordings")
+        + f" (digest `{data.get('digest', '?')}`); learner bounds: "
+        f"`{st.get('bounds_scope', '?')}`.",
+        f"- Machine: {m.get('cpu', '?')}, {m.get('cores', '?')} cores, {m.get('platform', '?')}, "
+        f"Python {m.get('python', '?')}, numpy {m.get('numpy', '?')}, numba {m.get('numba', '?')}.",
+        f"- Runs: {manifest.get('runs_total', '?')} ({manifest.get('cycles_total', 0):,} "
+        f"learning cycles at most); wall time {fmt_seconds(manifest.get('wall_time_s'))}, run "
+        f"time summed over runs {fmt_seconds(manifest.get('run_time_s'))}.",
+        f"- Cycle counts: {sc.get('adaptive_cycles')} per adaptive run (Tables 12–19) and as "
+        f"the fixed budget (Tables 22–23); until no improvement: ≤ "
+        f"{100 * stop.get('min_improvement', 0):g} % better over {stop.get('patience')} "
+        f"cycles, at most {stop.get('max_cycles')} a stage (Tables 24–25); K = "
+        f"{sc.get('stages_k')} intermediate trajectories; stage inputs "
+        + ", ".join(f"`{s}`" for s in sc.get("stage_inputs", []))
+        + ".",
+        "- ANM parameters (digest `"
+        + str(st.get("params_digest", "?"))
+        + "`): "
+        + ", ".join(f"`{k}={v}`" for k, v in st.get("params", {}).items())
+        + ".",
+    ]
+    if sc.get("overrides"):
+        lines.append(
+            "- Overrides at this scale: "
+            + ", ".join(f"`{k}={v}`" for k, v in sc["overrides"].items())
+            + "."
+        )
+    return lines
+
+
+READING = [
+    "Ours: the median across seeds with the inter-quartile range in brackets; the paper: its "
+    "single run, in the column marked (paper).",
+    "DTW (Eq. 3) is the sum of the per-axis DTWs of the hand's x, y and z, in metres of Kinect "
+    "coordinates (relative to SpineBase). The paper's Toronto DTWs are in unstated units of its "
+    "Eq. 2 outputs, so raw DTWs are not comparable across the two; improvement rates and who "
+    "wins are.",
+    "Best-constant DTW: the DTW of the best flat line (docs/model.md §9). A result at or above "
+    "it has learned nothing a constant could not do.",
+]
+
+
+def _flag(manifest: dict) -> str | None:
+    settings_data = manifest.get("settings", {}).get("data", {})
+    return banner(
+        {
+            "synthetic": manifest.get("synthetic"),
+            "synthetic_info": settings_data.get("synthetic_info"),
+        }
+    )
+
+
+#: How the Toronto report looks; synthetic data flags every file.
+REPORT = Report(
+    title="Toronto reproduction: Tables 12–19 and 22–25",
+    header=header_lines,
+    reading=READING,
+    banner=_flag,
+)
+
+
+def write_report(out, sections, manifest: dict, *, figures: bool = True) -> list[Path]:
+    """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``report.md`` and
+    ``report.html``, labelled synthetic when the data is."""
+    return write_document(out, sections, manifest, REPORT, figures=figures)
+
+
+def reproduce_toronto(
+    scale,
+    seeds: int,
+    out,
+    executor,
+    data: TorontoData,
+    progress=None,
+    *,
+    report: bool = False,
+    figures: bool = True,
+) -> Outcome:
+    """Plan, check the folder, run, tabulate (and with ``report`` write the report):
+    ``(plan, records, results, manifest)``, with ``.executed`` and ``.written`` besides."""
+    writer = partial(write_report, figures=figures) if report else None
+    return run_plan(
+        plan(scale, seeds, out, data), executor, results, progress=progress, report=writer
+    )

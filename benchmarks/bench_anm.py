@@ -24,11 +24,8 @@ import numpy as np
 
 from anmrehab import __version__
 from anmrehab.anm import ANM, ANMParams
-from anmrehab.anm.cytoskeleton import (
-    rule_args,
-    simulate_neuron_reference,
-    simulate_population,
-)
+from anmrehab.anm.cytoskeleton import rule_args, simulate_population
+from anmrehab.anm.cytoskeleton_reference import simulate_neuron_reference
 from anmrehab.anm.encoding import encode_input
 from anmrehab.anm.genome import random_genome
 from anmrehab.arm.kinematics import workspace_bounds

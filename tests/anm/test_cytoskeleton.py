@@ -6,10 +6,10 @@ import pytest
 from anmrehab.anm import ANMParams
 from anmrehab.anm.cytoskeleton import (
     rule_args,
-    simulate_neuron_reference,
     simulate_population,
     simulate_population_parallel,
 )
+from anmrehab.anm.cytoskeleton_reference import simulate_neuron_reference
 from anmrehab.anm.encoding import encode_input
 from anmrehab.anm.genome import Genome, random_genome
 

@@ -5,7 +5,17 @@ import pytest
 
 from anmrehab.anm import ANMParams
 from anmrehab.anm.genome import random_genome
-from anmrehab.anm.mutation import UNIFORMS_PER_NEURON, mutate_masks, mutate_population
+from anmrehab.anm.mutation import (
+    N_CLASSES,
+    UNIFORMS_PER_NEURON,
+    mutate_masks,
+    mutate_population,
+)
+from anmrehab.anm.mutation_reference import (
+    mutate_neuron_reference,
+    mutate_population_reference,
+    pick,
+)
 
 P = ANMParams()
 
@@ -84,3 +94,56 @@ def test_mask_mutation_keeps_one_copy_and_flips_at_least_one_bit(p_flip):
     mutate_masks(masks, best, p_flip, rng)
     assert np.array_equal(masks[0], best)
     assert ((masks[1:] != best).sum(axis=1) >= 1).all()
+
+
+# ----------------------------------------------------------------------------- the twin
+def _parity_cycles(params, seed, cycles, n_lines):
+    """Mutate one population with the kernel and a copy with the reference, cycle after
+    cycle (each starting from the last), with the same classes and uniforms."""
+    rng = np.random.default_rng(seed)
+    kernel = random_genome(params, rng)
+    kernel.readin[kernel.readin >= n_lines] = 0  # every enzyme on one of the n_lines
+    twin = kernel.copy()
+    s, m = kernel.ctype.shape[:2]
+    for cycle in range(cycles):
+        classes = np.array([-1] + [(j + cycle) % N_CLASSES for j in range(1, s)], np.int64)
+        u = rng.random((s, m, UNIFORMS_PER_NEURON))
+        t_kernel, t_twin = np.zeros((s, m), np.bool_), np.zeros((s, m), np.bool_)
+        p = params.p_neuron_mutation
+        mutate_population(*kernel.arrays(), classes, u, p, n_lines, t_kernel)
+        mutate_population_reference(*twin.arrays(), classes, u, p, n_lines, t_twin)
+        assert np.array_equal(t_kernel, t_twin), cycle
+        assert kernel.equal(twin), cycle
+    return kernel
+
+
+@pytest.mark.parametrize(
+    ("params", "n_lines"),
+    [
+        (ANMParams(n_subnets=8, neurons_per_subnet=6, p_neuron_mutation=0.9), 24),
+        (ANMParams(n_subnets=5, neurons_per_subnet=4, grid=3, n_readin=2, n_readout=2,
+                   p_empty=0.5, p_neuron_mutation=1.0), 1),  # fmt: skip
+        (ANMParams(n_subnets=4, neurons_per_subnet=4, grid=2, n_readin=1, n_readout=1,
+                   p_empty=0.3, p_neuron_mutation=1.0, levels=1), 3),  # fmt: skip
+    ],
+    ids=["default-sized", "one-input-line", "crowded-2x2"],
+)
+def test_reference_twin_gives_the_kernels_genomes(params, n_lines):
+    """Same uniforms in, same genomes out, over many cycles of every class (the crowded
+    grids reach the moves that find no free site, the single line the rebind that cannot)."""
+    for seed in range(3):
+        end = _parity_cycles(params, seed, cycles=40, n_lines=n_lines)
+        assert not ((end.ctype == 0) & ((end.readin >= 0) | end.readout)).any()
+
+
+def test_twin_picks_by_row_major_order_and_the_uniform():
+    """By hand: a 2 × 2 neuron, readout enzymes at sites 0 and 3 (row-major), sites 1 and 2
+    free. Class 3 with u1 = 0.6 picks enzyme int(0.6 · 2) = 1 (site 3), u2 = 0.2 picks free
+    site int(0.2 · 2) = 0 (site 1): the enzyme moves from (1, 1) to (0, 1)."""
+    ctype = np.array([[1, 2], [3, 1]], np.int8)
+    readout = np.array([[True, False], [False, True]])
+    readin = np.full((2, 2), -1, np.int16)
+    maps = np.zeros((2, 2), np.bool_), np.zeros((2, 2), np.bool_)
+    mutate_neuron_reference(ctype, *maps, readin, readout, 3, 0.6, 0.2, 0.0, 24)
+    assert readout.tolist() == [[True, True], [False, False]]
+    assert pick(0.999999, 3) == 2 and pick(0.0, 3) == 0 and pick(1.0, 3) == 2

@@ -85,12 +85,12 @@ def test_a_folder_from_another_anmrehab_version_is_refused(tmp_path, capsys, mon
     out = str(tmp_path / "w")
     args = ["--scale", "smoke", "--seeds", "1", "--workers", "1", "--no-plot", "--out", out]
     run(args, capsys)
-    import anmrehab.experiments.reproduce as reproduce_mod
-    import anmrehab.experiments.runs as runs_mod
+    import anmrehab.experiments.framework.chain as chain_mod
+    import anmrehab.experiments.framework.plan as plan_mod
+    import anmrehab.experiments.framework.store as store_mod
 
-    monkeypatch.setattr(runs_mod, "__version__", "99.0.0")
-    if hasattr(reproduce_mod, "__version__"):
-        monkeypatch.setattr(reproduce_mod, "__version__", "99.0.0")
+    for mod in (chain_mod, plan_mod, store_mod):
+        monkeypatch.setattr(mod, "__version__", "99.0.0")
     with pytest.raises(SystemExit) as exc:
         run(args, capsys)
     err = capsys.readouterr().err

@@ -7,7 +7,7 @@ import pytest
 
 from anmrehab.cli import main
 from anmrehab.experiments import compare
-from anmrehab.experiments.runs import RunStore
+from anmrehab.experiments.framework.store import RunStore
 
 
 def run(args, capsys):
@@ -48,7 +48,7 @@ def test_every_learner_spends_its_budget(world_smoke):
     for path in (world_smoke / "runs").rglob("*.json"):
         rec = json.loads(path.read_text())
         learner = rec["spec"]["learner"]
-        for leg in rec["legs"]:
+        for leg in rec["stages"]:
             if learner in compare.BOUNDS:
                 assert leg["n_evals"] == 1
             else:  # smoke: 4 evaluations per ANM cycle, budgets are whole cycles
@@ -72,8 +72,8 @@ def test_transfer_source_is_the_beginning_of_the_world_run(world_smoke):
     p = compare.plan("world", "smoke", 2, world_smoke)
     by_name = {s.name: s for s in p.specs}
     for learner in compare.LEARNERS:
-        src = store.load(by_name[f"transfer/{learner}/from-{compare.SOURCE}.s0"])["legs"][0]
-        full = store.load(by_name[f"world/{learner}/{compare.SOURCE}.s0"])["legs"][0]
+        src = store.load(by_name[f"transfer/{learner}/from-{compare.SOURCE}.s0"])["stages"][0]
+        full = store.load(by_name[f"world/{learner}/{compare.SOURCE}.s0"])["stages"][0]
         h_src, h_full = compare.leg_history(src), compare.leg_history(full)
         np.testing.assert_array_equal(h_src, h_full[: h_src.size])
 
@@ -96,11 +96,11 @@ def test_execute_is_pure():
     a, b = compare.execute(spec), compare.execute(spec)
     for rec in (a, b):
         rec.pop("elapsed_s")
-        for leg in rec["legs"]:
+        for leg in rec["stages"]:
             leg.pop("wall_s")
     assert a == b
-    assert [leg["label"] for leg in a["legs"]] == ["path1", "path2", "normal"]
-    assert all(leg["carry_over"] is not None for leg in a["legs"][1:])
+    assert [leg["label"] for leg in a["stages"]] == ["path1", "path2", "normal"]
+    assert all(leg["carry_over"] is not None for leg in a["stages"][1:])
 
 
 def test_toronto_smoke_uses_the_synthetic_stand_in(tmp_path, capsys):

@@ -8,18 +8,15 @@ import pytest
 from anmrehab.anm import ANMParams
 from anmrehab.errors import OptionError
 from anmrehab.experiments import perpetual, transfer, world
-from anmrehab.experiments.runs import (
-    RunSpec,
-    RunStore,
-    Stage,
+from anmrehab.experiments.framework.chain import execute
+from anmrehab.experiments.framework.history import (
     at_cycle,
     decode_history,
     encode_history,
-    execute,
-    run_specs,
-    stable_hash,
     stage_history,
 )
+from anmrehab.experiments.framework.spec import RunSpec, Stage, stable_hash
+from anmrehab.experiments.framework.store import RunStore, run_specs
 from anmrehab.experiments.scales import get_scale
 from anmrehab.parallel import SerialExecutor
 

@@ -5,7 +5,7 @@ import pytest
 from anmrehab.anm import ANMParams
 from anmrehab.errors import OptionError
 from anmrehab.experiments import reproduce
-from anmrehab.experiments.scales import SCALES, Scale, get_scale
+from anmrehab.experiments.scales import SCALES, WorldScale, get_scale
 
 
 def test_paper_scale_uses_the_papers_counts():
@@ -35,7 +35,7 @@ def test_unknown_scale_suggests_the_closest():
 
 def test_transfer_baseline_must_fit_in_the_perpetual_runs():
     with pytest.raises(OptionError, match="perpetual_cycles"):
-        Scale(
+        WorldScale(
             "x",
             "",
             perpetual_cycles=100,

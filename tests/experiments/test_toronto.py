@@ -8,9 +8,9 @@ import pytest
 
 from anmrehab.cli import main
 from anmrehab.experiments import paper_values
-from anmrehab.experiments.runs import stage_history
-from anmrehab.experiments.toronto import execute, get_scale, load_or_synthesize, prepare
-from anmrehab.experiments.toronto_reproduce import plan
+from anmrehab.experiments.framework.chain import execute
+from anmrehab.experiments.framework.history import stage_history
+from anmrehab.experiments.toronto import get_scale, load_or_synthesize, plan, prepare
 
 
 def run(argv, capsys):

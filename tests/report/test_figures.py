@@ -18,8 +18,9 @@ from anmrehab.report.figures import (
     ScatterSeries,
     draw,
 )
+from anmrehab.report.document import Report, write_report
 from anmrehab.report.html import inline
-from anmrehab.report.markdown import render_markdown, write_report
+from anmrehab.report.markdown import render_markdown
 from anmrehab.report.tables import Column, Table
 
 X = np.arange(1, 51)
@@ -77,17 +78,35 @@ def test_reports_gather_tables_and_figures(tmp_path):
         discussion=["why"],
     )
     man = {"settings": {"seeds": [0], "scale": {"name": "smoke"}}, "invocations": [{}]}
-    written = write_report(tmp_path, [sec], man)
+    style = Report("R", header=lambda m: [f"- seeds {m['settings']['seeds']}"], reading=["read"])
+    written = write_report(tmp_path, [sec], man, style)
     names = {p.name for p in written}
     assert {"t1.csv", "t1_seeds.csv", "t1.md", "s.png", "report.md", "report.html"} <= names
     html = (tmp_path / "report.html").read_text()
     assert "<img src='s.png'" in html and "T1 &lt;x&gt;" in html and "<code>code</code>" in html
-    assert 'class="num paper"' in html
-    md = render_markdown([sec], man, title="R")
+    assert 'class="num paper"' in html and "<li>seeds [0]</li>" in html
+    md = render_markdown([sec], man, title="R", header=["- h"], reading=["read"])
     assert "![scatter](s.png)" in md and "- found" in md and "- why" in md
-    write_report(tmp_path / "np", [sec], man, figures=False)
+    assert md.startswith("# R\n\n- h\n\n## How to read the tables\n\n- read\n")
+    assert "How to read" not in render_markdown([sec], man, title="R", header=[], reading=[])
+    write_report(tmp_path / "np", [sec], man, style, figures=False)
     assert not list((tmp_path / "np").glob("*.png"))
     assert "<img" not in (tmp_path / "np" / "report.html").read_text()
+
+
+def test_a_banner_flags_every_file(tmp_path):
+    summ = pd.DataFrame({"k": ["a"], "m": [1.0]})
+    t = Table("t1", "T1", ["k"], ["k"], summ, summ, [Column("m", "m")])
+    sec = SimpleNamespace(
+        name="s", title="S", description="", tables=[t], figures=[SCAT], discussion=[]
+    )
+    style = Report("Title", header=lambda m: [], banner=lambda m: "FAKE", stem="rep")
+    write_report(tmp_path, [sec], {}, style, figures=False)
+    assert (tmp_path / "t1.csv").read_text().startswith("# FAKE\nk,m\n")
+    assert (tmp_path / "t1_seeds.csv").read_text().startswith("# FAKE\n")
+    assert (tmp_path / "t1.md").read_text().startswith("**FAKE**\n\n### T1")
+    assert (tmp_path / "rep.md").read_text().startswith("# SYNTHETIC DATA — Title\n\n**FAKE**")
+    assert SCAT.title == "scatter"  # the sections given are not changed
 
 
 def test_inline_markup():

@@ -20,12 +20,14 @@ import io
 import json
 import math
 import zipfile
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import numpy as np
 
 from anmrehab.anm.genome import FIELDS, Genome
 from anmrehab.anm.params import ANMParams
+from anmrehab.anm.state import ANMState
 from anmrehab.atomic import atomic_write_bytes
 from anmrehab.errors import CheckpointError
 
@@ -33,6 +35,15 @@ __all__ = ["FORMAT", "FORMAT_VERSION", "load_checkpoint", "save_checkpoint"]
 
 FORMAT = "anmrehab-anm-checkpoint"
 FORMAT_VERSION = 1
+
+
+def package_version() -> str:
+    """The installed anmrehab's version, as ``anmrehab.__version__`` reads it (looked up here
+    so that the learner imports nothing of the package outside ``anm``)."""
+    try:
+        return version("anmrehab")
+    except PackageNotFoundError:  # running from a source tree that is not installed
+        return "0.0.0+unknown"
 
 
 def _arrays(state) -> dict[str, np.ndarray]:
@@ -67,13 +78,11 @@ def _float(x: float):
 
 def save_checkpoint(path, state, params: ANMParams, *, task_name: str = "") -> Path:
     """Write ``state`` and ``params`` to ``path`` (atomic; parent folders are created)."""
-    from anmrehab import __version__
-
     arrays = _arrays(state)
     meta = {
         "format": FORMAT,
         "format_version": FORMAT_VERSION,
-        "anmrehab_version": __version__,
+        "anmrehab_version": package_version(),
         "params": params.to_dict(),
         "params_digest": params.digest(),
         "task_name": task_name,
@@ -153,8 +162,6 @@ def load_checkpoint(path, params: ANMParams | None = None):
     Raises :class:`CheckpointError` for a missing, truncated or corrupt file, another format
     version, or (when ``params`` is given) parameters that differ from the checkpoint's.
     """
-    from anmrehab.anm.evolution import ANMState
-
     meta, data = _open(path)
     if meta.get("digest") != _digest(data, meta):
         raise CheckpointError(f"{path}: corrupt checkpoint (its digest does not match)")

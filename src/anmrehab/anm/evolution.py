@@ -22,52 +22,24 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 
+from anmrehab.anm.checkpoint import load_checkpoint, save_checkpoint
 from anmrehab.anm.cytoskeleton import (
     rule_args,
     simulate_population,
     simulate_population_parallel,
 )
 from anmrehab.anm.encoding import Decoder, encode_input
-from anmrehab.anm.genome import Genome, random_genome
+from anmrehab.anm.genome import random_genome
 from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_population
 from anmrehab.anm.params import ANMParams
+from anmrehab.anm.state import CYTOSKELETAL, LEVELS, REFERENCE, ANMState, level_of
 from anmrehab.anm.task import Task
 from anmrehab.errors import OptionError, ShapeError
 
-__all__ = ["ANM", "LEVELS", "ANMState"]
-
-CYTOSKELETAL = "cytoskeletal"
-REFERENCE = "reference"
-LEVELS = (CYTOSKELETAL, REFERENCE)
-
-
-@dataclass
-class ANMState:
-    """Everything the learner is: genomes, spike cache, masks, elite, cycle count, RNG."""
-
-    genome: Genome  # (S, M, G, G) arrays
-    raster: np.ndarray  # (S, M, T) uint8: the spike cache, one row per neuron
-    elite: Genome  # (M, G, G) arrays
-    elite_raster: np.ndarray  # (M, T)
-    elite_fitness: float
-    masks: np.ndarray  # (H, M) bool: the high-level reference neurons
-    mask: np.ndarray  # (M,) bool: the best mask, the enabled bundles
-    cycle: int  # cycles completed
-    input_lines: np.ndarray  # (N, 3) the encoded input the cache was computed for
-    rng: np.random.Generator
-    history_fitness: list[float] = field(default_factory=list)
-    history_level: list[str] = field(default_factory=list)
-    carry_over: list[tuple[int, float]] = field(default_factory=list)  # (cycle, DTW) per switch
-
-
-def level_of(cycle: int, block: int) -> str:
-    """The level that learns in ``cycle`` (0-based): blocks of ``block``, cytoskeletal first."""
-    return CYTOSKELETAL if (cycle // block) % 2 == 0 else REFERENCE
-
+__all__ = ["ANM", "LEVELS", "ANMState", "level_of", "make_rng"]
 
 class ANM:
     """The artificial neuromolecular system learning one task at a time.
@@ -294,8 +266,6 @@ class ANM:
     # ------------------------------------------------------------------ checkpoints
     def save(self, path) -> None:
         """Write the whole state to ``path`` atomically (see :mod:`anmrehab.anm.checkpoint`)."""
-        from anmrehab.anm.checkpoint import save_checkpoint
-
         save_checkpoint(path, self.state, self.params, task_name=getattr(self.task, "name", ""))
 
     @classmethod
@@ -310,8 +280,6 @@ class ANM:
         If ``params`` is given it must equal the checkpoint's, or :class:`CheckpointError`
         says which fields differ.
         """
-        from anmrehab.anm.checkpoint import load_checkpoint
-
         state, stored = load_checkpoint(path, params)
         return cls(task, stored, state=state, transfer=transfer, **kw)
 

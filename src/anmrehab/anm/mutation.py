@@ -1,4 +1,4 @@
-"""The four mutation classes of the cytoskeletal level, and mask mutation (SPEC §1.4).
+"""The four mutation classes of the cytoskeletal level, and mask mutation (docs/model.md §6).
 
 Classes (copy j of the elite mutates class ``(j + cycle) mod 4``):
 
@@ -10,6 +10,8 @@ Classes (copy j of the elite mutates class ``(j + cycle) mod 4``):
 
 Randomness comes in as pre-drawn uniforms (a fixed number per neuron and cycle), so the kernel
 is deterministic and the generator's consumption does not depend on what was mutated.
+:mod:`anmrehab.anm.mutation_reference` is its readable twin (which uniform decides what), and
+a test holds the two to the same genomes from the same uniforms.
 """
 
 from __future__ import annotations

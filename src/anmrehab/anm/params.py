@@ -13,6 +13,7 @@ and a test keeps the two in step.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import hashlib
 import json
 from dataclasses import dataclass, field, fields
@@ -97,8 +98,6 @@ class ANMParams:
             v = getattr(self, f.name)
             choices = f.metadata.get("choices")
             if choices is not None and v not in choices:
-                import difflib
-
                 close = difflib.get_close_matches(str(v), choices, n=1)
                 hint = f"; did you mean {close[0]!r}?" if close else ""
                 raise OptionError(f"ANMParams.{f.name}: {v!r} is not one of {choices}{hint}")

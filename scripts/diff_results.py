@@ -4,15 +4,16 @@ others differ.
 Usage: python scripts/diff_results.py OLD NEW [--quiet]
 
 Every file under OLD is looked up under NEW (``runs/`` folders are skipped: they are the raw
-records, not results). A file is either ``same`` (byte-identical), ``missing`` in NEW, or
-``differs``; for a differing table the script names what differs:
+records, not results; so are hidden folders such as a numba cache). A file is either ``same``
+(byte-identical), ``missing`` in NEW, or ``differs``; for a differing table the script names
+what differs:
 
 - CSV: the columns whose cells differ (with the number of rows), read with the csv module so
   that a changed number shows under its column name;
 - Markdown: per table, the columns whose cells differ (by header), then any other differing
   lines;
 - HTML and other text: the differing lines (the first few of them);
-- JSON: the keys (dotted paths) whose values differ;
+- JSON: the keys (dotted paths, list items by index) whose values differ;
 - anything else (PNG): only that the bytes differ.
 
 Files only in NEW are listed at the end. Exit status 0 if every file of OLD is byte-identical
@@ -33,11 +34,13 @@ SHOW_LINES = 6
 
 
 def _files(root: Path) -> list[Path]:
-    return sorted(
-        p.relative_to(root)
-        for p in root.rglob("*")
-        if p.is_file() and "runs" not in p.relative_to(root).parts
-    )
+    """Every file under ``root`` but the raw records (``runs/``) and hidden folders."""
+    out = []
+    for p in root.rglob("*"):
+        parts = p.relative_to(root).parts
+        if p.is_file() and "runs" not in parts and not any(x.startswith(".") for x in parts[:-1]):
+            out.append(p.relative_to(root))
+    return sorted(out)
 
 
 def _csv_rows(text: str) -> list[list[str]]:
@@ -72,9 +75,10 @@ def csv_diff(old: str, new: str) -> list[str]:
 
 
 def _flatten(value, prefix: str = "") -> dict:
-    if isinstance(value, dict):
+    if isinstance(value, dict | list):
         out = {}
-        for k, v in value.items():
+        items = value.items() if isinstance(value, dict) else enumerate(value)
+        for k, v in items:
             out.update(_flatten(v, f"{prefix}{k}."))
         return out
     return {prefix.rstrip("."): value}

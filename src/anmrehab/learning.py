@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import math
 import platform
 import signal
@@ -33,6 +34,7 @@ from anmrehab.atomic import atomic_write_json, atomic_write_text
 from anmrehab.data.trajectory import Trajectory, read_csv, write_csv
 from anmrehab.errors import OptionError
 from anmrehab.metrics import improvement_rate
+from anmrehab.report.plots import plot_learning
 from anmrehab.tasks import make_task
 
 __all__ = ["RunResult", "default_params", "learn_run", "resume_run"]
@@ -112,8 +114,6 @@ def _write_outputs(out: Path, anm: ANM, meta: dict, *, plot: bool) -> None:
     anm.save(out / CHECKPOINT)
     atomic_write_json(out / RUN_JSON, meta)
     if plot and anm.state.history_fitness:
-        from anmrehab.report.plots import plot_learning
-
         plot_learning(
             out / "learning.png",
             anm.state.history_fitness,
@@ -202,8 +202,6 @@ def resume_run(
     plot: bool = True,
 ) -> RunResult:
     """Continue the run in folder ``out`` (interrupted, or done and extended with ``cycles``)."""
-    import json
-
     out = Path(out)
     if not (out / RUN_JSON).is_file():
         raise OptionError(f"--resume {out}: no {RUN_JSON} there; is it a run folder?")

@@ -20,9 +20,12 @@ its item, in whatever order they finish:
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import os
 import re
+import signal
 from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any
 
 from anmrehab.errors import MissingExtraError, OptionError
@@ -93,8 +96,6 @@ class SerialExecutor(Executor):
 
 def _ignore_sigint() -> None:
     """Worker initializer: Ctrl-C is the caller's to handle; workers finish or are cancelled."""
-    import signal
-
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
@@ -102,9 +103,6 @@ class ProcessExecutor(Executor):
     """A local pool of ``workers`` processes (``concurrent.futures`` on a forkserver)."""
 
     def __init__(self, workers: int | None = None, *, preload: tuple[str, ...] = ()):
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor
-
         self.workers = int(workers) if workers is not None else available_cores()
         if self.workers < 1:
             raise OptionError(f"workers must be ≥ 1, got {workers}")
@@ -123,8 +121,6 @@ class ProcessExecutor(Executor):
         )
 
     def map_unordered(self, fn, items):
-        from concurrent.futures import FIRST_COMPLETED, wait
-
         pending = {self._pool.submit(fn, item): item for item in items}
         try:
             while pending:

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from anmrehab.anm.task import EQ1, EQ2, Sigmoid
+from anmrehab.arm import joints, kinematics
 from anmrehab.data.trajectory import Trajectory, validate_points
 from anmrehab.errors import OptionError, ShapeError
 from anmrehab.metrics import best_constant_dtw, dtw3
@@ -114,8 +115,6 @@ class ArmTask(_TargetMixin):
     n_groups: int = field(default=4, init=False)
 
     def __post_init__(self):
-        from anmrehab.arm import joints, kinematics
-
         self.input = _points(self.input, f"{self.name} input")
         self.target = _points(self.target, f"{self.name} target")
         self.input_points = self.input

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import anmrehab.arm
-from anmrehab.arm import joints
+from anmrehab.arm import joints, kinematics
 from anmrehab.arm.movements import AMPLITUDES
 from anmrehab.errors import OptionError
 
@@ -70,10 +70,8 @@ def test_joint_index_suggests_the_closest_name():
         joints.joint_index("sidelift")
 
 
-def test_workspace_bounds_from_joints_is_the_kinematics_one():
-    from anmrehab.arm import kinematics
-
-    lo, hi = joints.workspace_bounds()
+def test_workspace_bounds_reach_the_shoulder_to_fingertip_distance():
+    lo, hi = kinematics.workspace_bounds()
     assert lo.shape == hi.shape == (3,) and (lo < hi).all()
     assert lo is kinematics.workspace_bounds()[0]
     # straight forward the arm reaches the shoulder-to-fingertip distance

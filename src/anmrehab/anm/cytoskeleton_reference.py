@@ -10,6 +10,7 @@ import numpy as np
 
 __all__ = ["simulate_neuron_reference"]
 
+
 def _map_neighbours(map_h: np.ndarray, map_v: np.ndarray, r: int, c: int):
     """Sites linked to (r, c) by a MAP, with wrap-around (one entry per edge)."""
     g = map_h.shape[0]
@@ -94,5 +95,3 @@ def simulate_neuron_reference(
             spikes.append(t)
             last_fire = t
     return np.asarray(spikes, dtype=np.int64)
-
-

@@ -41,6 +41,7 @@ from anmrehab.errors import OptionError, ShapeError
 
 __all__ = ["ANM", "LEVELS", "ANMState", "level_of", "make_rng"]
 
+
 class ANM:
     """The artificial neuromolecular system learning one task at a time.
 

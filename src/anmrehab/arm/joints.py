@@ -27,10 +27,13 @@ hinges would.
 
 from __future__ import annotations
 
+import difflib
 import itertools
 from dataclasses import dataclass
 
 import numpy as np
+
+from anmrehab.errors import OptionError
 
 __all__ = [
     "AXES",
@@ -49,7 +52,6 @@ __all__ = [
     "Joint",
     "joint_index",
     "joint_table_markdown",
-    "workspace_bounds",
 ]
 
 
@@ -132,24 +134,9 @@ def joint_index(name: str) -> int:
     """The 0-based row of joint ``name``; raises OptionError naming the closest joint."""
     if name in JOINT_NAMES:
         return JOINT_NAMES.index(name)
-    import difflib
-
-    from anmrehab.errors import OptionError
-
     close = difflib.get_close_matches(name, JOINT_NAMES, n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
     raise OptionError(f"unknown joint {name!r}{hint} (joints: {', '.join(JOINT_NAMES)})")
-
-
-def workspace_bounds() -> tuple[np.ndarray, np.ndarray]:
-    """The fingertip workspace box ``(lo (3,), hi (3,))``, m, over :data:`MOTOR_RANGES`.
-
-    Joints 5-7 rest. Computed from the kinematics once per process; see
-    :func:`anmrehab.arm.kinematics.workspace_bounds`.
-    """
-    from anmrehab.arm.kinematics import workspace_bounds as compute
-
-    return compute()
 
 
 def joint_table_markdown() -> str:

@@ -25,6 +25,7 @@ from functools import lru_cache
 
 import numpy as np
 from numba import njit, prange
+from scipy.optimize import minimize
 
 from anmrehab.arm.joints import (
     AXES,
@@ -37,6 +38,7 @@ from anmrehab.arm.joints import (
     REST_DEG,
     TIP_OFFSET,
 )
+from anmrehab.data.trajectory import Trajectory
 from anmrehab.errors import OptionError, ShapeError
 
 __all__ = [
@@ -245,8 +247,6 @@ class KinematicsResult:
 
     def trajectory(self, dt: float = 0.3, name: str = ""):
         """The fingertip path as a :class:`~anmrehab.data.trajectory.Trajectory`."""
-        from anmrehab.data.trajectory import Trajectory
-
         return Trajectory(self.points, dt, name)
 
 
@@ -297,8 +297,6 @@ WORKSPACE_STARTS = 2
 
 @lru_cache(maxsize=1)
 def _workspace_bounds() -> tuple[np.ndarray, np.ndarray]:
-    from scipy.optimize import minimize
-
     axes = [np.linspace(lo, hi, WORKSPACE_GRID) for lo, hi in MOTOR_RANGES]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, N_MOTORS)
     pts = fingertip_batch(motors_to_joints(grid))

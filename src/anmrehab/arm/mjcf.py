@@ -22,6 +22,7 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
+import mujoco
 import numpy as np
 
 from anmrehab.arm.joints import JOINTS, LIMITS_DEG, LINK_RADII, N_JOINTS, REST_DEG, TIP_OFFSET
@@ -152,8 +153,6 @@ def servo_gains(settings: ServoSettings = DEFAULT_SERVO) -> np.ndarray:
     joint alone is then a second-order system at least that fast and that damped in every
     pose (the swing's inertia grows many times over when the arm is lifted).
     """
-    import mujoco
-
     model = mujoco.MjModel.from_xml_string(_mjcf(settings, None))
     data = mujoco.MjData(model)
     rng = np.random.default_rng(GAIN_SEED)
@@ -181,6 +180,4 @@ def build_mjcf(settings: ServoSettings = DEFAULT_SERVO) -> str:
 
 def load_model(settings: ServoSettings = DEFAULT_SERVO):
     """A fresh compiled ``mujoco.MjModel`` of the arm (see :func:`build_mjcf`)."""
-    import mujoco
-
     return mujoco.MjModel.from_xml_string(build_mjcf(settings))

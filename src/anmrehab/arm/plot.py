@@ -10,7 +10,10 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
+import matplotlib as mpl
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from anmrehab.arm.joints import MOTOR_NAMES, MOTOR_RANGES, REST_DEG
 from anmrehab.arm.kinematics import chain_points_reference
@@ -23,9 +26,6 @@ _DOF_STYLE = {1: "-", 2: "--", 3: "-.", 4: ":"}
 
 
 def _figure(width: float, height: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     fig = Figure(figsize=(width, height), dpi=110)
     FigureCanvasAgg(fig)
     return fig
@@ -46,8 +46,6 @@ def plot_world(
     per combination and styled by the number of moving motors; a triangle marks each path's
     farthest point from the rest pose, where the fingertip starts and ends.
     """
-    import matplotlib as mpl
-
     fig = _figure(15, 10)
     fig.subplots_adjust(left=0.065, right=0.80, bottom=0.06, top=0.92, wspace=0.25, hspace=0.22)
     ax3 = fig.add_subplot(2, 2, 1, projection="3d")

@@ -22,11 +22,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
 from anmrehab.arm.joints import N_JOINTS
 from anmrehab.arm.kinematics import KinematicsResult, forward, motors_to_joints
 from anmrehab.arm.mjcf import DEFAULT_SERVO, FINGERTIP_SITE, ServoSettings, load_model
+from anmrehab.arm.movements import DT, angle_profiles, combination_name, combinations
+from anmrehab.data.trajectory import Trajectory
 from anmrehab.errors import OptionError
 
 __all__ = ["ServoResult", "run_servo", "servo_world_dataset"]
@@ -49,8 +52,6 @@ class ServoResult:
 
     def trajectory(self, name: str = ""):
         """The servo fingertip path as a :class:`~anmrehab.data.trajectory.Trajectory`."""
-        from anmrehab.data.trajectory import Trajectory
-
         return Trajectory(self.points, self.dt, name)
 
 
@@ -60,8 +61,6 @@ def run_servo(angles_deg, dt: float = 0.3, settings: ServoSettings = DEFAULT_SER
     Angles are clipped to the joint limits first (reported in ``result.commanded``). The arm
     starts at the first sample at rest; the fingertip is recorded at t = 0, dt, …, (N−1)·dt.
     """
-    import mujoco
-
     cmd = forward(angles_deg)
     q_cmd = cmd.angles if cmd.angles.shape[1] == N_JOINTS else motors_to_joints(cmd.angles)
     substeps = dt / settings.timestep
@@ -102,6 +101,4 @@ def run_servo(angles_deg, dt: float = 0.3, settings: ServoSettings = DEFAULT_SER
 
 def servo_world_dataset(settings: ServoSettings = DEFAULT_SERVO) -> dict[str, ServoResult]:
     """The 15 Artificial World movements run through servo mode, by name, in order."""
-    from anmrehab.arm.movements import DT, angle_profiles, combination_name, combinations
-
     return {combination_name(c): run_servo(angle_profiles(c), DT, settings) for c in combinations()}

@@ -34,6 +34,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from anmrehab.errors import AnmRehabError, OptionError
+from anmrehab.tasks import CartesianTask
 
 __all__ = [
     "REGISTRY",
@@ -200,8 +201,6 @@ def unwrap(task):
 
 def is_cartesian(task) -> bool:
     """Whether the task's output sequences are the trajectory's coordinates themselves."""
-    from anmrehab.tasks import CartesianTask
-
     return isinstance(unwrap(task), CartesianTask)
 
 

@@ -28,7 +28,9 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import least_squares
 
+from anmrehab.arm.kinematics import fingertip_motors_nb
 from anmrehab.baselines.base import (
     BOUND,
     Evaluator,
@@ -42,13 +44,12 @@ from anmrehab.baselines.base import (
     unwrap,
 )
 from anmrehab.errors import OptionError
+from anmrehab.tasks import ArmTask
 
 __all__ = ["InverseKinematics", "solve_arm"]
 
 
 def _fingertip_fn():
-    from anmrehab.arm.kinematics import fingertip_motors_nb
-
     q_buf = np.zeros((4, 1))
     out = np.zeros((1, 3))
 
@@ -76,8 +77,6 @@ def solve_arm(
     max_nfev: int = 400,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Motor angles (4, N), deg, and residuals (N,), m, for an (N, 3) fingertip target."""
-    from scipy.optimize import least_squares
-
     tip = _fingertip_fn()
     lo, hi = np.asarray(bounds, float)[:, 0], np.asarray(bounds, float)[:, 1]
     rest = np.asarray(rest, float)
@@ -116,8 +115,6 @@ def solve_arm(
 
 
 def _is_arm(task) -> bool:
-    from anmrehab.tasks import ArmTask
-
     return isinstance(unwrap(task), ArmTask)
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import click
 
 from anmrehab.cli.app import cli
+from anmrehab.data.trajectory import read_csv
+from anmrehab.metrics import dtw, fastdtw_build
 
 
 @cli.command("dtw")
@@ -27,9 +29,6 @@ def dtw_command(a: str, b: str, fast: bool, radius: int | None) -> None:
     Exact DTW by default. With --fast, the paper's FastDTW, an approximation that is never
     below the exact value.
     """
-    from anmrehab.data.trajectory import read_csv
-    from anmrehab.metrics import dtw, fastdtw_build
-
     if radius is not None and not fast:
         raise click.UsageError("--radius applies only with --fast")
     ta, tb = read_csv(a), read_csv(b)

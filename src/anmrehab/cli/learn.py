@@ -2,21 +2,22 @@
 
 from __future__ import annotations
 
+import dataclasses
+import difflib
+import json
 import sys
 
 import click
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
 from anmrehab.cli.app import cli
+from anmrehab.errors import OptionError
+from anmrehab.learning import default_params, learn_run, resume_run
 
 
 def _parse_sets(pairs: tuple[str, ...], base):
     """``--set name=value`` overrides of ANMParams fields, parsed by the field's type."""
-    import dataclasses
-    import difflib
-    import json
-
-    from anmrehab.errors import OptionError
-
     if not pairs:
         return base
     names = {f.name: f for f in dataclasses.fields(base)}
@@ -98,11 +99,6 @@ def learn_command(
     Writes history.csv, learned.csv, checkpoint.npz, run.json and learning.png to --out.
     Ctrl-C stops at the end of the running cycle and leaves a resumable folder.
     """
-    from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-    from anmrehab.learning import default_params, learn_run, resume_run
-
     console = Console(stderr=True)
     cycles_given = ctx.get_parameter_source("cycles") == click.core.ParameterSource.COMMANDLINE
     if resume is None:

@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 import click
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
 
 from anmrehab.cli.app import cli
 from anmrehab.cli.trsp import _trsp_movement, _trsp_side, _trsp_write_guard
+from anmrehab.errors import OptionError
+from anmrehab.experiments.toronto import banner, get_scale, load_or_synthesize
+from anmrehab.rehab.plan import make_plan, prepare_plan
+from anmrehab.rehab.plan_output import stage_rows, write_plan
 
 _STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]  # rehab.progressive
 
@@ -13,10 +20,6 @@ _STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]  # rehab.
 def _toronto_dataset(trsp: str | None, console):
     """The TRSP dataset at ``trsp``, or the synthetic stand-in (seed 0, full profile) made in a
     temporary folder; and its provenance."""
-    from rich.markup import escape
-
-    from anmrehab.experiments.toronto import banner, load_or_synthesize
-
     if trsp is None:
         console.print(
             "no --trsp: generating the synthetic stand-in (seed 0, profile full) in a temporary "
@@ -86,14 +89,6 @@ def plan_command(
     (CSV and JSON, with timestamps and reachability) that makes our arm's fingertip follow it;
     plus stages_3d.png and plan.md.
     """
-    from rich.console import Console
-    from rich.table import Table
-
-    from anmrehab.errors import OptionError
-    from anmrehab.experiments.toronto import get_scale
-    from anmrehab.rehab.plan import make_plan, prepare_plan
-    from anmrehab.rehab.plan_output import stage_rows, write_plan
-
     if k < 1:
         raise OptionError(
             f"--stages {k}: give K ≥ 1 intermediate trajectories (the paper uses 2); with none "

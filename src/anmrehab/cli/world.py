@@ -2,8 +2,16 @@
 
 from __future__ import annotations
 
-import click
+import time
+from pathlib import Path
 
+import click
+import numpy as np
+from rich.console import Console
+from rich.table import Table
+
+from anmrehab.arm import movements
+from anmrehab.arm.world_files import write_world_dataset
 from anmrehab.cli.app import cli
 
 
@@ -29,55 +37,9 @@ def world_command(out: str, servo: bool, no_plot: bool) -> None:
     shrug+swing.csv. world_paths.png shows the fingertip paths with the arm at rest, and
     world_angles.png the preset motor angle profiles.
     """
-    import time
-    from pathlib import Path
-
-    import numpy as np
-    from rich.console import Console
-    from rich.table import Table
-
-    from anmrehab.arm import movements
-    from anmrehab.data.trajectory import write_csv
-    from anmrehab.errors import OptionError
-
     start = time.perf_counter()
-    folder = Path(out)
-    if folder.exists() and not folder.is_dir():
-        raise OptionError(
-            f"--out {out}: is a file, not a folder; give a folder path (it is created if missing)"
-        )
-    deviation = None
-    if servo:
-        from anmrehab.arm.servo import servo_world_dataset
-
-        results = servo_world_dataset()
-        dataset = {name: r.trajectory(name) for name, r in results.items()}
-        deviation = {name: float(r.deviation.max()) for name, r in results.items()}
-    else:
-        dataset = movements.world_dataset()
-    written = []
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        for name, traj in dataset.items():
-            written.append(write_csv(traj, folder / f"{name}.csv"))
-        if not no_plot:
-            from anmrehab.arm.plot import plot_angles, plot_world
-
-            mode = "servo mode" if servo else "kinematics"
-            title = f"Artificial World: fingertip paths of the 15 movement combinations ({mode})"
-            written.append(plot_world(dataset, folder / "world_paths.png", title=title))
-            written.append(
-                plot_angles(
-                    movements.angle_profiles(movements.MOVEMENTS),
-                    movements.DT,
-                    folder / "world_angles.png",
-                )
-            )
-    except OSError as exc:
-        raise OptionError(
-            f"--out {out}: cannot write {exc.filename or 'there'} ({exc.strerror or exc})"
-        ) from None
-
+    res = write_world_dataset(out, servo=servo, plot=not no_plot)
+    dataset, deviation, written = res.dataset, res.deviation, res.written
     table = Table(title=f"Artificial World ({'servo mode' if servo else 'kinematics'})")
     table.add_column("movement", no_wrap=True)
     table.add_column("DOF", justify="right")
@@ -102,5 +64,5 @@ def world_command(out: str, servo: bool, no_plot: bool) -> None:
     n_points = len(next(iter(dataset.values())))
     console.print(
         f"wrote {len(dataset)} CSV ({n_points} points every {movements.DT:g} s) and "
-        f"{n_png} PNG to {folder} in {time.perf_counter() - start:.1f} s"
+        f"{n_png} PNG to {Path(out)} in {time.perf_counter() - start:.1f} s"
     )

@@ -20,8 +20,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from anmrehab.data.trajectory import Trajectory, validate_points
 from anmrehab.errors import OptionError, ShapeError, TrajectoryError
+from anmrehab.metrics.fast import fastdtw_distance
+from anmrehab.metrics.inputs import as_points
 
 __all__ = ["as_points", "dtw", "dtw3", "dtw_axis", "dtw_axis_reference", "dtw_many"]
 
@@ -184,29 +185,6 @@ def _dtw_many_parallel(target, candidates):
 # --- checked entry points ------------------------------------------------------------------------
 
 
-def as_points(x, *, name: str) -> np.ndarray:
-    """Return ``x`` (a :class:`Trajectory` or an array) as a checked C-contiguous float64 (N, 3).
-
-    Raises :class:`ShapeError` for a wrong shape and :class:`TrajectoryError` for non-numeric
-    values, NaN/inf or fewer than 2 points.
-    """
-    if isinstance(x, Trajectory):
-        return x.points  # validated on construction; C-contiguous float64, read-only
-    try:
-        arr = np.asarray(x, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TrajectoryError(
-            f"{name}: cannot be read as an (N, 3) array of numbers ({exc})"
-        ) from None
-    return validate_points(arr, name=name)
-
-
-def _check_radius(radius) -> int:
-    if isinstance(radius, bool) or not isinstance(radius, int | np.integer) or radius < 1:
-        raise OptionError(f"FastDTW radius must be an integer ≥ 1, got {radius!r}")
-    return int(radius)
-
-
 def dtw(A, B, *, fast: bool = False, radius: int = 1) -> float:
     """DTW between trajectories ``A`` (N, 3) and ``B`` (M, 3), summed over x, y, z (Eq. 3).
 
@@ -222,8 +200,6 @@ def dtw(A, B, *, fast: bool = False, radius: int = 1) -> float:
     a = as_points(A, name="first trajectory")
     b = as_points(B, name="second trajectory")
     if fast:
-        from anmrehab.metrics.fast import fastdtw_distance
-
         return fastdtw_distance(a, b, radius=radius)
     if radius != 1:
         raise OptionError(f"radius={radius!r} applies only to FastDTW; pass fast=True or drop it")

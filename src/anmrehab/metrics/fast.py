@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from anmrehab.errors import MissingExtraError
-from anmrehab.metrics.dtw import _check_radius, as_points
+from anmrehab.metrics.inputs import as_points, check_radius
 
 __all__ = ["fastdtw_build", "fastdtw_distance"]
 
@@ -61,7 +61,7 @@ def fastdtw_distance(A, B, radius: int = 1) -> float:
     The result is ≥ the exact DTW and equals 0 for identical inputs. Raises
     :class:`~anmrehab.errors.MissingExtraError` when ``fastdtw`` is not installed.
     """
-    radius = _check_radius(radius)
+    radius = check_radius(radius)
     a = as_points(A, name="first trajectory")
     b = as_points(B, name="second trajectory")
     fastdtw = _import_fastdtw()

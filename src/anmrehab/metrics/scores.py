@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from anmrehab.errors import OptionError, ShapeError
-from anmrehab.metrics.dtw import as_points
+from anmrehab.metrics.inputs import as_points
 
 __all__ = ["best_constant", "best_constant_dtw", "improvement_rate", "r2_score"]
 

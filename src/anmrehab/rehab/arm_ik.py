@@ -49,6 +49,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.ndimage import median_filter
+from scipy.optimize import least_squares
 
 from anmrehab.arm import joints
 from anmrehab.arm.kinematics import chain_points_reference, fingertip_batch
@@ -290,8 +291,6 @@ def _newton(target: np.ndarray, x0: np.ndarray, iters: int = 60) -> tuple[np.nda
 
 def _solve_one(target: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, float]:
     """Bounded least squares from ``x0`` (the robust path)."""
-    from scipy.optimize import least_squares
-
     lo, hi = joints.LIMITS_DEG[:_N_IK].T
 
     def fun(q):

@@ -28,7 +28,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.cluster.hierarchy import fcluster, linkage
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from scipy.cluster.hierarchy import dendrogram, fcluster, linkage
 from scipy.spatial.distance import squareform
 
 from anmrehab.atomic import atomic_write_bytes
@@ -43,6 +45,7 @@ from anmrehab.data.trsp import (
     normalise_side,
 )
 from anmrehab.errors import DatasetError, OptionError
+from anmrehab.metrics import dtw
 
 __all__ = [
     "LINKAGES",
@@ -76,8 +79,6 @@ def trajectory_distance(a, b, metric: str = "euclidean") -> float:
     pa = a.points if isinstance(a, Trajectory) else np.asarray(a, dtype=np.float64)
     pb = b.points if isinstance(b, Trajectory) else np.asarray(b, dtype=np.float64)
     if metric == "dtw":
-        from anmrehab.metrics import dtw  # lazy: metrics is a sibling leaf package
-
         return float(dtw(pa, pb))
     if pa.shape != pb.shape:
         raise DatasetError(
@@ -320,10 +321,6 @@ def cluster_healthy(
 
 def plot_dendrogram(result: ClusterResult, path, *, title: str | None = None) -> Path:
     """Draw the dendrogram of ``result`` as a PNG (matplotlib Agg, no global state)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    from scipy.cluster.hierarchy import dendrogram
-
     fig = Figure(figsize=(7.0, 4.2), dpi=110)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)

@@ -30,7 +30,11 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.cluster.hierarchy import linkage
+from matplotlib import colormaps
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
+from scipy.cluster.hierarchy import dendrogram, leaves_list, linkage
 from scipy.spatial.distance import squareform
 
 from anmrehab.atomic import atomic_write_bytes
@@ -102,7 +106,6 @@ class MatchResult:
         rest = [p for p in self.distances.index if p not in self.clustered]
         if self.row_linkage is None:
             return list(self.clustered) + rest
-        from scipy.cluster.hierarchy import leaves_list
 
         return [self.clustered[i] for i in leaves_list(self.row_linkage)] + rest
 
@@ -194,12 +197,6 @@ def match_patients(
 def plot_heatmap(result: MatchResult, path, *, title: str | None = None) -> Path:
     """Heat-map of the patients × healthy matrix, rows in dendrogram order with the dendrogram
     at the left; missing cells grey and marked "–", each patient's nearest cell outlined."""
-    from matplotlib import colormaps
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    from matplotlib.patches import Rectangle
-    from scipy.cluster.hierarchy import dendrogram
-
     order = result.row_order()
     M = result.distances.loc[order]
     cols = list(M.columns)

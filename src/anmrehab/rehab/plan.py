@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from anmrehab.anm import ANM, ANMParams
+from anmrehab.anm import ANM, ANMParams, make_rng
 from anmrehab.data.trajectory import Trajectory
 from anmrehab.data.trsp import (
     Bounds,
@@ -302,7 +302,6 @@ def make_plan(
         raise OptionError(f"warm start {warm_start!r} is unknown; choose {', '.join(WARM_STARTS)}")
     if stop is None and cycles is None:
         stop = StopRule()
-    from anmrehab.anm import make_rng
 
     params = params if params is not None else ANMParams(neurons_per_subnet=33)
     rng = make_rng(int(seed))

@@ -31,6 +31,7 @@ from anmrehab.atomic import atomic_write_json, atomic_write_text
 from anmrehab.metrics import dtw, improvement_rate
 from anmrehab.rehab.arm_ik import IK_JOINTS, ROBOT_ARM_LENGTH
 from anmrehab.rehab.plan import Plan
+from anmrehab.report.plots import _plt, save_figure
 
 __all__ = ["plan_summary", "stage_rows", "write_plan"]
 
@@ -182,8 +183,6 @@ def plan_summary(plan: Plan, *, banner: str | None, command: str = "") -> dict:
 
 
 def _plot(plan: Plan, path: Path, banner: str | None) -> Path:
-    from anmrehab.report.plots import _plt, save_figure
-
     plt = _plt()
     src = plan.source
     fig = plt.figure(figsize=(12.5, 5.4))

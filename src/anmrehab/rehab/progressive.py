@@ -28,6 +28,7 @@ the stages, the remainder going to the last ones: Tables 22–23), or "until no 
 
 from __future__ import annotations
 
+import difflib
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -299,8 +300,6 @@ def run_progressive(
     """
     k = _check_k(k)
     if stage_input not in STAGE_INPUTS:
-        import difflib
-
         close = difflib.get_close_matches(str(stage_input), STAGE_INPUTS, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise OptionError(

@@ -5,6 +5,8 @@ from __future__ import annotations
 import io
 from pathlib import Path
 
+import matplotlib
+import matplotlib.pyplot as plt
 import numpy as np
 
 from anmrehab.atomic import atomic_write_bytes
@@ -13,11 +15,8 @@ __all__ = ["plot_learning", "save_figure"]
 
 
 def _plt():
-    import matplotlib
-
+    """pyplot on the Agg backend (files only: no display is needed or opened)."""
     matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
     return plt
 
 

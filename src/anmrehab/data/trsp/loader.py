@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from anmrehab.data.trsp.constants import (
     DT,
@@ -257,7 +258,6 @@ class Dataset:
         """``demographics.csv`` beside ``data_new`` as a DataFrame, or None when absent."""
         if self.demographics_path is None:
             return None
-        import pandas as pd
 
         return pd.read_csv(self.demographics_path, comment="#")
 

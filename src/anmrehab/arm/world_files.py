@@ -1,0 +1,58 @@
+"""The Artificial World dataset written to a folder, as ``anmrehab world`` makes it: the 15
+movement combinations as CSV (50 fingertip points every 0.3 s), ``world_paths.png`` (the
+fingertip paths with the arm at rest) and ``world_angles.png`` (the preset angle profiles)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from anmrehab.arm import movements
+from anmrehab.arm.plot import plot_angles, plot_world
+from anmrehab.arm.servo import servo_world_dataset
+from anmrehab.atomic import output_folder, unwritable
+from anmrehab.data.trajectory import Trajectory, write_csv
+
+__all__ = ["WorldFiles", "write_world_dataset"]
+
+
+@dataclass
+class WorldFiles:
+    """The movements written (name → fingertip trajectory), the largest deviation of each
+    servo-mode path from the kinematics (m; None without servo mode), and the files."""
+
+    dataset: dict[str, Trajectory]
+    deviation: dict[str, float] | None = None
+    written: list[Path] = field(default_factory=list)
+
+
+def write_world_dataset(out, *, servo: bool = False, plot: bool = True) -> WorldFiles:
+    """Write every movement as ``<name>.csv`` (and, with ``plot``, the two figures) to
+    ``out``. With ``servo`` the fingertip is recorded through MuJoCo's position actuators
+    instead of the kinematics."""
+    folder = output_folder(out)
+    deviation = None
+    if servo:
+        results = servo_world_dataset()
+        dataset = {name: r.trajectory(name) for name, r in results.items()}
+        deviation = {name: float(r.deviation.max()) for name, r in results.items()}
+    else:
+        dataset = movements.world_dataset()
+    res = WorldFiles(dataset, deviation)
+    try:
+        for name, traj in dataset.items():
+            res.written.append(write_csv(traj, folder / f"{name}.csv"))
+        if plot:
+            mode = "servo mode" if servo else "kinematics"
+            title = f"Artificial World: fingertip paths of the 15 movement combinations ({mode})"
+            res.written.append(plot_world(dataset, folder / "world_paths.png", title=title))
+            res.written.append(
+                plot_angles(
+                    movements.angle_profiles(movements.MOVEMENTS),
+                    movements.DT,
+                    folder / "world_angles.png",
+                )
+            )
+    except OSError as exc:
+        raise unwritable(out, exc) from None
+    return res

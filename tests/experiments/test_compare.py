@@ -96,6 +96,7 @@ def test_execute_is_pure():
     a, b = compare.execute(spec), compare.execute(spec)
     for rec in (a, b):
         rec.pop("elapsed_s")
+        rec.pop("timing")
         for leg in rec["stages"]:
             leg.pop("wall_s")
     assert a == b

@@ -1,10 +1,24 @@
-"""Regenerate docs/parameters.md from the ANMParams dataclass."""
+"""Regenerate the parameter tables of the docs from the parameter dataclasses:
+docs/parameters.md from ANMParams, and the SynthParams table inside docs/trsp.md."""
 
 from pathlib import Path
 
 from anmrehab.anm.params import params_markdown
+from anmrehab.data.trsp.synth import synth_params_markdown
+
+DOCS = Path(__file__).parents[1] / "docs"
+START, END = "<!-- synth-params:start -->\n", "<!-- synth-params:end -->"
+
+
+def write_trsp_table(path: Path) -> None:
+    text = path.read_text(encoding="utf-8")
+    a, b = text.index(START) + len(START), text.index(END)
+    path.write_text(text[:a] + synth_params_markdown() + text[b:], encoding="utf-8")
+
 
 if __name__ == "__main__":
-    out = Path(__file__).parents[1] / "docs" / "parameters.md"
+    out = DOCS / "parameters.md"
     out.write_text(params_markdown(), encoding="utf-8")
     print(f"wrote {out}")
+    write_trsp_table(DOCS / "trsp.md")
+    print(f"wrote the SynthParams table in {DOCS / 'trsp.md'}")

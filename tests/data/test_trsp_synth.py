@@ -1,15 +1,27 @@
 """The synthetic TRSP stand-in: layout, determinism, gaps, realistic magnitudes."""
 
+import dataclasses
 import json
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from anmrehab.data.trsp import JOINTS, TaskName, load_dataset
 from anmrehab.data.trsp.constants import JOINT_INDEX
-from anmrehab.data.trsp.synth import plan, synth_trial, write_synthetic
+from anmrehab.data.trsp.synth import (
+    SynthParams,
+    plan,
+    synth_params_markdown,
+    synth_trial,
+    write_synthetic,
+)
 from anmrehab.errors import DatasetError, OptionError
+
+
+START = "<!-- synth-params:start -->\n"
+END = "<!-- synth-params:end -->"
 
 
 def _files(root):
@@ -124,12 +136,24 @@ def test_bad_arguments(tmp_path):
     assert (real / "data_new" / "H01").is_dir()
 
 
-def test_docs_list_every_parameter():
-    import dataclasses
-    from pathlib import Path
-
-    from anmrehab.data.trsp.synth import SynthParams
-
-    doc = (Path(__file__).parents[2] / "docs" / "trsp.md").read_text()
+def test_docs_hold_the_generated_parameter_table():
+    doc = (Path(__file__).parents[2] / "docs" / "trsp.md").read_text(encoding="utf-8")
+    start = doc.index(START) + len(START)
+    end = doc.index(END)
+    assert doc[start:end] == synth_params_markdown(), (
+        "docs/trsp.md's SynthParams table is stale: run `python scripts/write_parameters_doc.py`"
+    )
     for f in dataclasses.fields(SynthParams):
-        assert f"`{f.name}`" in doc, f"docs/trsp.md does not describe SynthParams.{f.name}"
+        assert f"| `{f.name}` |" in doc[start:end]
+
+
+def test_the_generator_reads_its_constants_from_synth_params():
+    """Another body size range changes every trial: the generator reads the field (a number
+    kept in the code instead would leave the trial unchanged)."""
+    task = TaskName("Fwr_Bck", "L")
+    a = synth_trial(0, "H01", task, profile="tiny")
+    b = synth_trial(0, "H01", task, profile="tiny", params=SynthParams(upper_arm=0.33))
+    c = synth_trial(0, "H01", task, profile="tiny", params=SynthParams(hand_tip=0.09))
+    assert not np.array_equal(a.positions, b.positions)
+    moved = np.flatnonzero(np.abs(a.positions - c.positions).max(axis=(0, 2)))
+    assert moved.tolist() == sorted(JOINT_INDEX[j] for j in ("HandTipLeft", "HandTipRight"))

@@ -27,10 +27,14 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.experiments import world
+from anmrehab.experiments.adaptive_figures import (
+    ADAPTIVE,
+    chain_curves,
+    first_stage_curves,
+    grid_figure,
+)
 from anmrehab.experiments.common import (
     ExperimentResult,
-    band,
-    history,
     paper_frame,
     rate,
     record_of,
@@ -38,12 +42,11 @@ from anmrehab.experiments.common import (
 )
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
-from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel
 from anmrehab.report.tables import Column, Table
 
 __all__ = ["EXPERIMENT", "specs", "tables"]
 
-EXPERIMENT = "adaptive"
+EXPERIMENT = ADAPTIVE
 MEASURES = ["carry_over", "first", "after", "rate", "after_over_constant"]
 
 DISCUSSION = [
@@ -274,16 +277,16 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
     for t in out:
         t.findings = _findings(t)
     figures = [
-        _first_stage_curves(records, seeds, triples, c),
-        _chain_curves(records, seeds, triples, pairs, singles, c),
-        _grid_figure(
+        first_stage_curves(records, seeds, triples, c),
+        chain_curves(records, seeds, triples, pairs, singles, c),
+        grid_figure(
             "table6_grid",
             "Table 6: DTW after the stage, from three DOF",
             t6,
             triples,
             pairs + singles,
         ),
-        _grid_figure(
+        grid_figure(
             "table7_grid", "Table 7: DTW after the stage, from two DOF", t7, pairs, singles
         ),
     ]
@@ -323,106 +326,3 @@ def _findings(t: Table) -> list[str]:
             f"{(s['carry_over'] / s['best_constant']).median():.2f}."
         )
     return out
-
-
-def _first_stage_curves(records, seeds, triples, c) -> CurveFigure:
-    panels = []
-    for t in triples:
-        hs = []
-        bc = None
-        for s in seeds:
-            rec = record_of(records, EXPERIMENT, t, s)
-            if rec is not None:
-                hs.append(history(rec["stages"][0]))
-                bc = rec["stages"][0]["best_constant"]
-        if hs:
-            panels.append(
-                Panel(
-                    f"4 DOF → {world.label(t)}",
-                    [band(hs, "best DTW")],
-                    hlines=[(bc, "best-constant DTW")],
-                )
-            )
-    return CurveFigure(
-        "table4_curves",
-        f"Table 4: first adaptive stage, 4 → 3 DOF ({c} cycles, median and IQR)",
-        panels,
-        ncols=4,
-        caption="Learning curves of the first stage (from scratch).",
-        ylabel="best DTW (m)",
-    )
-
-
-def _chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
-    """Table 5: the whole chain to each target, stages end to end (the jumps are switches)."""
-    panels = []
-    for target in triples + pairs + singles:
-        chains = []
-        bc = None
-        for t in triples:
-            for s in seeds:
-                rec = record_of(records, EXPERIMENT, t, s)
-                if rec is None:
-                    continue
-                by = {st["label"]: st for st in rec["stages"]}
-                if target == t:
-                    paths = [[f"{world.ALL4}>{t}"]]
-                elif world.dof(target) == 2 and world.is_subset(target, t):
-                    paths = [[f"{world.ALL4}>{t}", f"{world.ALL4}>{t}>{target}"]]
-                elif world.dof(target) == 1:
-                    a4 = world.ALL4
-                    paths = [
-                        [f"{a4}>{t}", f"{a4}>{t}>{p}", f"{a4}>{t}>{p}>{target}"]
-                        for p in pairs
-                        if world.is_subset(p, t) and world.is_subset(target, p)
-                    ]
-                else:
-                    paths = []
-                for path in paths:
-                    if all(lab in by for lab in path):
-                        chains.append(np.concatenate([history(by[lab]) for lab in path]))
-                        bc = by[path[-1]]["best_constant"]
-        if chains:
-            depth = len(chains[0]) // c
-            panels.append(
-                Panel(
-                    f"→ {world.label(target)}",
-                    [band(chains, "best DTW")],
-                    hlines=[(bc, "best-constant DTW of the target")],
-                    vlines=[(k * c, "stage switch") for k in range(1, depth)],
-                )
-            )
-    return CurveFigure(
-        "table5_chains",
-        f"Table 5: chains from the 4-DOF movement, stages end "
-        f"to end ({c} cycles each; median and IQR over seeds and chains)",
-        panels,
-        ncols=5,
-        caption="Each panel is the chain that ends in its "
-        "movement; the jump after each switch is the carry-over.",
-        ylabel="best DTW (m)",
-    )
-
-
-def _grid_figure(
-    fid: str, title: str, summ: pd.DataFrame, rows: list[str], cols: list[str]
-) -> HeatmapFigure:
-    """Ours (median after-DTW) beside the paper's, rows from, columns to."""
-
-    def grid(col):
-        g = np.full((len(rows), len(cols)), np.nan)
-        if col in summ:
-            for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):
-                if f in rows and t in cols:
-                    g[rows.index(f), cols.index(t)] = v
-        return g
-
-    r = [world.label(x) for x in rows]
-    k = [world.label(x) for x in cols]
-    return HeatmapFigure(
-        fid,
-        title,
-        [Grid("ours (median)", r, k, grid("after")), Grid("paper", r, k, grid("paper_after"))],
-        colorbar="DTW (own units)",
-        caption="Rows: the stage's input (the movement learned before); columns: its target.",
-    )

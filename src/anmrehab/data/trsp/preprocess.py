@@ -38,7 +38,7 @@ from scipy.signal import find_peaks
 
 from anmrehab.data.trajectory import Trajectory, resample
 from anmrehab.data.trsp.constants import DT, JOINT_INDEX, TRSPWarning
-from anmrehab.data.trsp.loader import Dataset, Trial
+from anmrehab.data.trsp.dataset import Dataset, Trial
 from anmrehab.errors import DatasetError, OptionError
 
 __all__ = [

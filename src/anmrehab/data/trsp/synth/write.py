@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from anmrehab.atomic import atomic_write_json, atomic_write_text
-from anmrehab.data.trsp.loader import (
+from anmrehab.data.trsp.dataset import (
     DATA_FOLDER,
     DEMOGRAPHICS_FILE,
     LABELS_FILE,

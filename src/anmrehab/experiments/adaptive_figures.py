@@ -1,0 +1,119 @@
+"""The figures of Tables 4–7: the first stage's learning curves, the chains end to end, and
+the grids of Tables 6 and 7 beside the paper's."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from anmrehab.experiments import world
+from anmrehab.experiments.common import band, history, record_of
+from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel
+
+__all__ = ["ADAPTIVE", "chain_curves", "first_stage_curves", "grid_figure"]
+
+#: The experiment's name (its records' folder).
+ADAPTIVE = "adaptive"
+
+
+def first_stage_curves(records, seeds, triples, c) -> CurveFigure:
+    panels = []
+    for t in triples:
+        hs = []
+        bc = None
+        for s in seeds:
+            rec = record_of(records, ADAPTIVE, t, s)
+            if rec is not None:
+                hs.append(history(rec["stages"][0]))
+                bc = rec["stages"][0]["best_constant"]
+        if hs:
+            panels.append(
+                Panel(
+                    f"4 DOF → {world.label(t)}",
+                    [band(hs, "best DTW")],
+                    hlines=[(bc, "best-constant DTW")],
+                )
+            )
+    return CurveFigure(
+        "table4_curves",
+        f"Table 4: first adaptive stage, 4 → 3 DOF ({c} cycles, median and IQR)",
+        panels,
+        ncols=4,
+        caption="Learning curves of the first stage (from scratch).",
+        ylabel="best DTW (m)",
+    )
+
+
+def chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
+    """Table 5: the whole chain to each target, stages end to end (the jumps are switches)."""
+    panels = []
+    for target in triples + pairs + singles:
+        chains = []
+        bc = None
+        for t in triples:
+            for s in seeds:
+                rec = record_of(records, ADAPTIVE, t, s)
+                if rec is None:
+                    continue
+                by = {st["label"]: st for st in rec["stages"]}
+                if target == t:
+                    paths = [[f"{world.ALL4}>{t}"]]
+                elif world.dof(target) == 2 and world.is_subset(target, t):
+                    paths = [[f"{world.ALL4}>{t}", f"{world.ALL4}>{t}>{target}"]]
+                elif world.dof(target) == 1:
+                    a4 = world.ALL4
+                    paths = [
+                        [f"{a4}>{t}", f"{a4}>{t}>{p}", f"{a4}>{t}>{p}>{target}"]
+                        for p in pairs
+                        if world.is_subset(p, t) and world.is_subset(target, p)
+                    ]
+                else:
+                    paths = []
+                for path in paths:
+                    if all(lab in by for lab in path):
+                        chains.append(np.concatenate([history(by[lab]) for lab in path]))
+                        bc = by[path[-1]]["best_constant"]
+        if chains:
+            depth = len(chains[0]) // c
+            panels.append(
+                Panel(
+                    f"→ {world.label(target)}",
+                    [band(chains, "best DTW")],
+                    hlines=[(bc, "best-constant DTW of the target")],
+                    vlines=[(k * c, "stage switch") for k in range(1, depth)],
+                )
+            )
+    return CurveFigure(
+        "table5_chains",
+        f"Table 5: chains from the 4-DOF movement, stages end "
+        f"to end ({c} cycles each; median and IQR over seeds and chains)",
+        panels,
+        ncols=5,
+        caption="Each panel is the chain that ends in its "
+        "movement; the jump after each switch is the carry-over.",
+        ylabel="best DTW (m)",
+    )
+
+
+def grid_figure(
+    fid: str, title: str, summ: pd.DataFrame, rows: list[str], cols: list[str]
+) -> HeatmapFigure:
+    """Ours (median after-DTW) beside the paper's, rows from, columns to."""
+
+    def grid(col):
+        g = np.full((len(rows), len(cols)), np.nan)
+        if col in summ:
+            for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):
+                if f in rows and t in cols:
+                    g[rows.index(f), cols.index(t)] = v
+        return g
+
+    r = [world.label(x) for x in rows]
+    k = [world.label(x) for x in cols]
+    return HeatmapFigure(
+        fid,
+        title,
+        [Grid("ours (median)", r, k, grid("after")), Grid("paper", r, k, grid("paper_after"))],
+        colorbar="DTW (own units)",
+        caption="Rows: the stage's input (the movement learned before); columns: its target.",
+    )

@@ -175,6 +175,16 @@ def _cols(with_first_paper: bool = False) -> list[Column]:
     return cols
 
 
+def _table(no: str, title: str, summ, per, *, note: str, first=False, subset=False) -> Table:
+    """Table ``no`` of the adaptive experiment, its rows from → to."""
+    cols = _cols(first)
+    if subset:
+        cols.append(Column("subset of the source", "subset", spread=False, fmt=""))
+    notes = [*(COMMON_NOTES[:1] if first else COMMON_NOTES), note]
+    keys, heads = ["from_label", "to_label"], ["from", "to"]
+    return Table(f"table{no}", title, keys, heads, summ, per, cols, (no,), notes=notes)
+
+
 COMMON_NOTES = [
     "Ours: median [q25–q75] across seeds; the paper: its single run. DTW units differ (ours: "
     "metres); compare rates and ratios to the best constant.",
@@ -210,70 +220,24 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
     t7_parts = [p for p in t7_parts if not p.empty]
     t7 = _finish(pd.concat(t7_parts) if t7_parts else d3, "7", singles, pairs, True)
 
-    keys, heads = ["from_label", "to_label"], ["from", "to"]
     out = [
-        Table(
-            "table4",
-            f"Table 4: adaptive learning from four to three DOF ({c} cycles per "
-            "stage, from scratch)",
-            keys,
-            heads,
-            t4,
-            d1,
-            _cols(True),
-            ("4",),
-            notes=[
-                *COMMON_NOTES[:1],
-                "The first stage starts from scratch, so there is no carry-over.",
-            ],
-        ),
-        Table(
-            "table5",
-            "Table 5: from four to three DOF, then to two, finally to one (chains of subsets)",
-            keys,
-            heads,
-            t5,
-            pd.concat(t5_parts) if t5_parts else d1,
-            _cols(),
-            ("5",),
-            notes=[
-                *COMMON_NOTES,
-                "Triples: the first stage; pairs: the second stage over the two triples "
-                "that contain the pair; singles: the third stage over the six chains "
-                "S ⊂ P ⊂ T. Each seed contributes the mean over its chains.",
-            ],
-        ),
-        Table(
-            "table6",
-            "Table 6: from three DOF to two and to one (each cell one stage from "
-            "the triple's state)",
-            keys,
-            heads,
-            t6,
-            d2,
-            [*_cols(), Column("subset of the source", "subset", spread=False, fmt="")],
-            ("6",),
-            notes=[
-                *COMMON_NOTES,
-                "The paper fills every cell, so targets that are not subsets of the source "
-                "are learned too (column 'subset').",
-            ],
-        ),
-        Table(
-            "table7",
-            "Table 7: from two DOF to one (the third stage of the chains 4 → T → P → S)",
-            keys,
-            heads,
-            t7,
-            d3,
-            [*_cols(), Column("subset of the source", "subset", spread=False, fmt="")],
-            ("7",),
-            notes=[
-                *COMMON_NOTES,
-                "Row P pools the chains through the two triples that contain P (mean per seed).",
-            ],
-        ),
-    ]
+        _table("4", f"Table 4: adaptive learning from four to three DOF ({c} cycles per stage, "
+               "from scratch)", t4, d1, first=True,
+               note="The first stage starts from scratch, so there is no carry-over."),
+        _table("5", "Table 5: from four to three DOF, then to two, finally to one (chains of "
+               "subsets)", t5, pd.concat(t5_parts) if t5_parts else d1,
+               note="Triples: the first stage; pairs: the second stage over the two triples "
+               "that contain the pair; singles: the third stage over the six chains "
+               "S ⊂ P ⊂ T. Each seed contributes the mean over its chains."),
+        _table("6", "Table 6: from three DOF to two and to one (each cell one stage from the "
+               "triple's state)", t6, d2, subset=True,
+               note="The paper fills every cell, so targets that are not subsets of the source "
+               "are learned too (column 'subset')."),
+        _table("7", "Table 7: from two DOF to one (the third stage of the chains 4 → T → P → S)",
+               t7, d3, subset=True,
+               note="Row P pools the chains through the two triples that contain P (mean per "
+               "seed)."),
+    ]  # fmt: skip
     for t in out:
         t.findings = _findings(t)
     figures = [

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.experiments import world
-from anmrehab.experiments.common import band, history, record_of
+from anmrehab.experiments.common import band, first_stage_panel, history, record_of
 from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel
 
 __all__ = ["ADAPTIVE", "chain_curves", "first_stage_curves", "grid_figure"]
@@ -17,23 +17,11 @@ ADAPTIVE = "adaptive"
 
 
 def first_stage_curves(records, seeds, triples, c) -> CurveFigure:
-    panels = []
-    for t in triples:
-        hs = []
-        bc = None
-        for s in seeds:
-            rec = record_of(records, ADAPTIVE, t, s)
-            if rec is not None:
-                hs.append(history(rec["stages"][0]))
-                bc = rec["stages"][0]["best_constant"]
-        if hs:
-            panels.append(
-                Panel(
-                    f"4 DOF → {world.label(t)}",
-                    [band(hs, "best DTW")],
-                    hlines=[(bc, "best-constant DTW")],
-                )
-            )
+    panels = [
+        first_stage_panel(records, ADAPTIVE, t, seeds, f"4 DOF → {world.label(t)}", "best DTW")
+        for t in triples
+    ]
+    panels = [p for p in panels if p is not None]
     return CurveFigure(
         "table4_curves",
         f"Table 4: first adaptive stage, 4 → 3 DOF ({c} cycles, median and IQR)",

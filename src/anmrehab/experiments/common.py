@@ -14,11 +14,13 @@ import pandas as pd
 
 from anmrehab.experiments.framework.history import stage_history
 from anmrehab.metrics import improvement_rate
-from anmrehab.report.figures import Band
+from anmrehab.report.figures import Band, Panel
 
 __all__ = [
+    "TRANSFER_MEASURES",
     "ExperimentResult",
     "band",
+    "first_stage_panel",
     "paper_frame",
     "paper_values",
     "rate",
@@ -100,6 +102,21 @@ def rate(v1: float, v2: float) -> float:
     return improvement_rate(v1, v2)
 
 
+#: The measures of :func:`transfer_columns` (and the transferred run's final / best constant).
+TRANSFER_MEASURES = [
+    "without_1",
+    "carry_over",
+    "with_1",
+    "rate_1",
+    "without_n",
+    "with_n",
+    "rate_n",
+    "scratch_total",
+    "rate_total",
+    "with_n_over_constant",
+]
+
+
 def transfer_columns(without_1: float, without_n: float, scratch_total: float, stage: dict) -> dict:
     """With against without transfer (Table 8 and its Toronto counterparts), one row's cells.
 
@@ -137,6 +154,22 @@ def band(
     q25, med, q75 = np.quantile(h, [0.25, 0.5, 0.75], axis=0)
     x = np.arange(start, start + h.shape[1])
     return Band(label, x, med, q25, q75, color=color, style=style)
+
+
+def first_stage_panel(
+    records: dict, experiment: str, key: str, seeds, title: str, label: str
+) -> Panel | None:
+    """The learning curve of the first stage of ``experiment/key`` (median and IQR over
+    ``seeds``), with its target's best-constant DTW; None if no seed has finished."""
+    hs, bc = [], None
+    for s in seeds:
+        rec = record_of(records, experiment, key, s)
+        if rec is not None:
+            hs.append(history(rec["stages"][0]))
+            bc = rec["stages"][0]["best_constant"]
+    if not hs:
+        return None
+    return Panel(title, [band(hs, label)], hlines=[(bc, "best-constant DTW")])
 
 
 def record_of(records: dict, experiment: str, key: str, seed: int) -> dict | None:

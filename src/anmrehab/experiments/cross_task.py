@@ -21,8 +21,7 @@ import pandas as pd
 from anmrehab.experiments import world
 from anmrehab.experiments.common import (
     ExperimentResult,
-    band,
-    history,
+    first_stage_panel,
     paper_frame,
     record_of,
     summarise,
@@ -30,7 +29,7 @@ from anmrehab.experiments.common import (
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
 from anmrehab.metrics import dtw
-from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel, ScatterFigure
+from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, ScatterFigure
 from anmrehab.report.figures import ScatterSeries as Series
 from anmrehab.report.tables import Column, Table
 
@@ -225,23 +224,12 @@ def _findings(t: Table) -> list[str]:
 
 
 def _source_curves(records, scale, seeds, groups) -> CurveFigure:
-    panels = []
-    for _, names in groups.items():
-        for a in names:
-            hs, bc = [], None
-            for s in seeds:
-                rec = record_of(records, EXPERIMENT, a, s)
-                if rec is not None:
-                    hs.append(history(rec["stages"][0]))
-                    bc = rec["stages"][0]["best_constant"]
-            if hs:
-                panels.append(
-                    Panel(
-                        world.label(a),
-                        [band(hs, "best DTW (source)")],
-                        hlines=[(bc, "best-constant DTW")],
-                    )
-                )
+    panels = [
+        first_stage_panel(records, EXPERIMENT, a, seeds, world.label(a), "best DTW (source)")
+        for names in groups.values()
+        for a in names
+    ]
+    panels = [p for p in panels if p is not None]
     return CurveFigure(
         "table9_11_sources",
         "Tables 9–11: learning the source movements "

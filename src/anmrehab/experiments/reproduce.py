@@ -17,7 +17,13 @@ from anmrehab.experiments.framework.plan import RunPlan, seed_list
 from anmrehab.experiments.framework.run import Outcome, run_plan
 from anmrehab.experiments.framework.store import run_specs
 from anmrehab.experiments.scales import SCALES, WorldScale
-from anmrehab.report.document import Report, fmt_seconds
+from anmrehab.report.document import (
+    OURS_AND_PAPER,
+    Report,
+    fmt_seconds,
+    machine_line,
+    params_lines,
+)
 from anmrehab.report.document import write_report as write_document
 
 __all__ = [
@@ -62,16 +68,14 @@ def header_lines(manifest: dict) -> list[str]:
     """Where the numbers came from: version, scale, seeds, machine, times (Markdown lines)."""
     st = manifest.get("settings", {})
     sc = st.get("scale", {})
-    m = manifest.get("machine", {})
     inv = manifest.get("invocations", [{}])[-1]
     seeds = st.get("seeds", [])
-    lines = [
+    return [
         f"- anmrehab {st.get('anmrehab_version', '?')}, scale **{sc.get('name', '?')}** "
         f"({sc.get('description', '')}), {len(seeds)} seeds ({', '.join(map(str, seeds))}).",
         f"- Command: `{COMMAND} --scale {sc.get('name', '?')} --seeds "
         f"{len(seeds)} --out DIR`; executor: {inv.get('executor', '?')}.",
-        f"- Machine: {m.get('cpu', '?')}, {m.get('cores', '?')} cores, {m.get('platform', '?')}, "
-        f"Python {m.get('python', '?')}, numpy {m.get('numpy', '?')}, numba {m.get('numba', '?')}.",
+        machine_line(manifest),
         f"- Runs: {manifest.get('runs_total', '?')} ({manifest.get('cycles_total', 0):,} "
         f"learning cycles); wall time {fmt_seconds(manifest.get('wall_time_s'))}, run time "
         f"summed over runs {fmt_seconds(manifest.get('run_time_s'))}.",
@@ -80,22 +84,12 @@ def header_lines(manifest: dict) -> list[str]:
         f"transfer source {sc.get('transfer_source_cycles')} and target "
         f"{sc.get('transfer_cycles')} cycles; cross-task source {sc.get('cross_source_cycles')} "
         f"cycles, read {sc.get('cross_cycles')} cycle after the switch.",
-        f"- ANM parameters (digest `{st.get('params_digest', '?')}`): "
-        + ", ".join(f"`{k}={v}`" for k, v in st.get("params", {}).items())
-        + ".",
+        *params_lines(st),
     ]
-    if sc.get("overrides"):
-        lines.append(
-            "- Overrides at this scale: "
-            + ", ".join(f"`{k}={v}`" for k, v in sc["overrides"].items())
-            + "."
-        )
-    return lines
 
 
 READING = [
-    "Ours: the median across seeds with the inter-quartile range in brackets; the paper: its "
-    "single run, in the column marked (paper).",
+    OURS_AND_PAPER,
     "DTW (Eq. 3) is the sum of the per-axis DTWs of the fingertip's x, y and z. Ours is in "
     "metres on our MuJoCo arm; the paper's V-REP units are not stated and its arm differs, so "
     "raw DTWs are not comparable across the two. Improvement rates, R² and rankings are.",

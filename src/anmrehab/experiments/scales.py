@@ -19,7 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from anmrehab.errors import OptionError
-from anmrehab.experiments.framework.scale import Scale, ScaleRegistry
+from anmrehab.experiments.framework.scale import Scale, ScaleRegistry, reduced_anm
 
 __all__ = ["SCALES", "WorldScale", "get_scale"]
 
@@ -85,12 +85,7 @@ SCALES = ScaleRegistry(
                 "shrug",
                 "up-lift",
             ),
-            overrides=(
-                ("n_subnets", 4),
-                ("neurons_per_subnet", 8),
-                ("n_high_level", 4),
-                ("block", 4),
-            ),
+            overrides=reduced_anm(8),
             default_seeds=2,
         ),
         WorldScale(

@@ -24,6 +24,7 @@ import pandas as pd
 
 from anmrehab.experiments import perpetual, world
 from anmrehab.experiments.common import (
+    TRANSFER_MEASURES,
     ExperimentResult,
     band,
     history,
@@ -42,18 +43,7 @@ __all__ = ["EXPERIMENT", "SOURCE", "specs", "tables"]
 
 EXPERIMENT = "transfer"
 SOURCE = world.ALL4
-MEASURES = [
-    "without_1",
-    "carry_over",
-    "with_1",
-    "rate_1",
-    "without_n",
-    "with_n",
-    "rate_n",
-    "scratch_total",
-    "rate_total",
-    "with_n_over_constant",
-]
+MEASURES = TRANSFER_MEASURES
 
 DISCUSSION = [
     "The paper's 'without TL' columns are its Table 3 runs: its 'without TL at cycle 800' "

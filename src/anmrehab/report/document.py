@@ -21,7 +21,20 @@ from anmrehab.report.html import render_html
 from anmrehab.report.markdown import render_markdown
 from anmrehab.report.tables import write_table
 
-__all__ = ["Report", "fmt_seconds", "write_report"]
+__all__ = [
+    "OURS_AND_PAPER",
+    "Report",
+    "fmt_seconds",
+    "machine_line",
+    "params_lines",
+    "write_report",
+]
+
+#: The first reading note of a reproduction's report.
+OURS_AND_PAPER = (
+    "Ours: the median across seeds with the inter-quartile range in brackets; the paper: its "
+    "single run, in the column marked (paper)."
+)
 
 
 def fmt_seconds(seconds) -> str:
@@ -30,6 +43,32 @@ def fmt_seconds(seconds) -> str:
         return "?"
     s = float(seconds)
     return f"{s:.0f} s" if s < 120 else f"{s / 60:.1f} min"
+
+
+def machine_line(manifest: dict) -> str:
+    """``- Machine: CPU, cores, platform, Python, numpy, numba`` from a manifest."""
+    m = manifest.get("machine", {})
+    return (
+        f"- Machine: {m.get('cpu', '?')}, {m.get('cores', '?')} cores, {m.get('platform', '?')}, "
+        f"Python {m.get('python', '?')}, numpy {m.get('numpy', '?')}, numba {m.get('numba', '?')}."
+    )
+
+
+def params_lines(settings: dict) -> list[str]:
+    """The ANM parameters a run folder used, and the scale's overrides if it has any."""
+    lines = [
+        f"- ANM parameters (digest `{settings.get('params_digest', '?')}`): "
+        + ", ".join(f"`{k}={v}`" for k, v in settings.get("params", {}).items())
+        + "."
+    ]
+    overrides = settings.get("scale", {}).get("overrides")
+    if overrides:
+        lines.append(
+            "- Overrides at this scale: "
+            + ", ".join(f"`{k}={v}`" for k, v in overrides.items())
+            + "."
+        )
+    return lines
 
 
 @dataclass(frozen=True)

@@ -13,10 +13,12 @@ from anmrehab.anm import ANMParams
 from anmrehab.experiments import world
 from anmrehab.experiments.common import spread
 from anmrehab.experiments.framework.history import at_cycle, stage_history
+from anmrehab.report.tables import Column, Table
 
 __all__ = [
     "BOUNDS",
     "COLORS",
+    "EVALS",
     "K_INTERMEDIATE",
     "LABELS",
     "LEARNERS",
@@ -27,6 +29,7 @@ __all__ = [
     "learner_options",
     "leg_at",
     "leg_history",
+    "per_learner_table",
     "quant",
     "ratio",
 ]
@@ -104,3 +107,12 @@ def quant(frame: pd.DataFrame, keys: list[str], cols: list[str]) -> pd.DataFrame
             row[c], row[f"{c}_q25"], row[f"{c}_q75"] = s["median"], s["q25"], s["q75"]
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+#: The evaluations column of the per-learner tables.
+EVALS = Column("evaluations", "evals", fmt=",.0f", spread=False)
+
+
+def per_learner_table(table_id: str, title: str, summ, per, columns, **kw) -> Table:
+    """A table with one row per learner (its label the key), ``summ`` from :func:`quant`."""
+    return Table(table_id, title, ["label"], ["learner"], summ, per, columns, **kw)

@@ -9,12 +9,14 @@ import pandas as pd
 
 from anmrehab.experiments.common import record_of
 from anmrehab.experiments.compare.common import (
+    EVALS,
     K_INTERMEDIATE,
     LABELS,
     LEARNERS,
     SOURCE,
     fmt_wins,
     leg_at,
+    per_learner_table,
     quant,
     ratio,
 )
@@ -80,12 +82,10 @@ def transfer_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataFram
             f"(target, seed) pairs and cold at {n_s:,} in {r['warm_wins_total']}; median "
             f"warm {r['warm_c']:.3f}×, cold {r['cold_c']:.3f}× the best constant."
         )
-    t = Table(
+    t = per_learner_table(
         "compare_transfer",
         f"Transfer (Table 8 design): warm start from the 4-DOF movement against cold start, "
         f"every learner ({len(tf.target.unique())} targets × {len(p.seeds)} seeds)",
-        ["label"],
-        ["learner"],
         summ,
         tf,
         [
@@ -155,21 +155,22 @@ def progressive_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataF
         for _, r in summ.iterrows()
     ]
     pairs = ", ".join(x["name"] for x in p.context.pairs)
-    t = Table(
+    columns = [EVALS] + [
+        Column(header, col, fmt=".3f")
+        for header, col in (
+            ("direct / best constant", "direct_c"),
+            ("progressive / best constant", "progressive_c"),
+            ("last stage's carry-over / b.c.", "last_carry_over_c"),
+        )
+    ]
+    columns.append(Column("progressive < direct", "wins", fmt="", spread=False))
+    t = per_learner_table(
         f"compare_{p.context.suite}_progressive",
         f"Progressive against direct learning (Tables 22–23 design), every learner, at equal "
         f"total evaluations ({len(p.context.pairs)} pairs × {len(p.seeds)} seeds)",
-        ["label"],
-        ["learner"],
         summ,
         pf,
-        [
-            Column("evaluations", "evals", fmt=",.0f", spread=False),
-            Column("direct / best constant", "direct_c", fmt=".3f"),
-            Column("progressive / best constant", "progressive_c", fmt=".3f"),
-            Column("last stage's carry-over / b.c.", "last_carry_over_c", fmt=".3f"),
-            Column("progressive < direct", "wins", fmt="", spread=False),
-        ],
+        columns,
         notes=[
             f"Pairs (input > target): {pairs}. Progressive: {K_INTERMEDIATE} intermediate "
             f"trajectories by linear interpolation (anmrehab.rehab.progressive), "

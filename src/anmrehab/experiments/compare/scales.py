@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from anmrehab.anm import ANMParams
 from anmrehab.errors import OptionError
 from anmrehab.experiments import world
-from anmrehab.experiments.framework.scale import Scale, ScaleRegistry
+from anmrehab.experiments.framework.scale import Scale, ScaleRegistry, reduced_anm
 
 __all__ = ["PAPER_PAIRS", "SCALES", "CompareScale", "evals_per_cycle", "get_scale"]
 
@@ -57,12 +57,7 @@ SCALES = ScaleRegistry(
             combos=(world.ALL4, "shrug+up-lift", "up-lift"),
             toronto_pairs=2,
             trsp_profile="tiny",
-            overrides=(
-                ("n_subnets", 4),
-                ("neurons_per_subnet", 8),
-                ("n_high_level", 4),
-                ("block", 4),
-            ),
+            overrides=reduced_anm(8),
             default_seeds=2,
         ),
         CompareScale(

@@ -11,10 +11,12 @@ from anmrehab.experiments import world
 from anmrehab.experiments.common import record_of
 from anmrehab.experiments.compare.common import (
     BOUNDS,
+    EVALS,
     LABELS,
     LEARNERS,
     fmt_wins,
     leg_at,
+    per_learner_table,
     quant,
     ratio,
 )
@@ -92,15 +94,13 @@ def world_tables(p: RunPlan, records: dict) -> tuple[list[Table], pd.DataFrame]:
     summ["evals"] = [int(g.get_group(n)["n_evals"].median()) for n in summ["learner"]]
     summ["anm_seed_wins"] = [_seed_wins(wf, n) for n in summ["learner"]]
     summ.insert(1, "label", [LABELS[n] for n in summ["learner"]])
-    head = Table(
+    head = per_learner_table(
         f"compare_{p.context.suite}_summary",
         f"Final DTW after {budget:,} fitness evaluations, every learner ({len(p.seeds)} seeds)",
-        ["label"],
-        ["learner"],
         summ,
         wf,
         [
-            Column("evaluations", "evals", fmt=",.0f", spread=False),
+            EVALS,
             Column("final DTW", "final", fmt=".3f"),
             Column("final / best constant", "final_over_constant", fmt=".3f"),
             Column("ANM / this (per task and seed)", "anm_over_learner", fmt=".2f"),
@@ -193,11 +193,9 @@ def _budget_table(p: RunPlan, records: dict, wf: pd.DataFrame) -> Table | None:
             + " evaluations."
         )
     summ.insert(1, "label", [LABELS[n] for n in summ["learner"]])
-    return Table(
+    return per_learner_table(
         f"compare_{p.context.suite}_budgets",
         "Best DTW / best constant along the budget (median [IQR] over task and seed)",
-        ["label"],
-        ["learner"],
         summ,
         per,
         [Column(f"{e:,} evals", f"e{e}", fmt=".3f") for e in evals],

@@ -16,7 +16,18 @@ from dataclasses import fields
 from anmrehab.anm import ANMParams
 from anmrehab.errors import OptionError
 
-__all__ = ["Scale", "ScaleRegistry"]
+__all__ = ["Scale", "ScaleRegistry", "reduced_anm"]
+
+
+def reduced_anm(neurons_per_subnet: int) -> tuple[tuple[str, object], ...]:
+    """The overrides of a smoke scale: a reduced ANM for tests (4 subnets of
+    ``neurons_per_subnet`` neurons, 4 high-level neurons, blocks of 4 cycles)."""
+    return (
+        ("n_subnets", 4),
+        ("neurons_per_subnet", neurons_per_subnet),
+        ("n_high_level", 4),
+        ("block", 4),
+    )
 
 
 def _plain(value):

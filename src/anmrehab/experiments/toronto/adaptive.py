@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.experiments.common import (
+    TRANSFER_MEASURES,
     ExperimentResult,
     paper_frame,
     rate,
@@ -71,18 +72,7 @@ REP_MEASURES = [
     "after_dataset_bounds",
     "dataset_bounds_over_constant",
 ]
-MEMBER_MEASURES = [
-    "without_1",
-    "carry_over",
-    "with_1",
-    "rate_1",
-    "without_n",
-    "with_n",
-    "rate_n",
-    "scratch_total",
-    "rate_total",
-    "with_n_over_constant",
-]
+MEMBER_MEASURES = TRANSFER_MEASURES
 
 
 def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunSpec]:
@@ -314,20 +304,16 @@ def tables(
         )
     out_tables.insert(0, summary_table(reps, mems, n))
     out_tables.append(bounds_table(reps, data, n))
-    return ExperimentResult(
-        name=EXPERIMENT,
-        title="Adaptive learning in rehabilitation (Tables 12–19)",
-        description=(
-            f"Per movement and arm, the healthy participants' normal movements are clustered "
-            f"(Fig. 12); each cluster's representative learns its LnFwr compensatory → normal "
-            f"movement from scratch for {n} cycles, and each other member learns its own with "
-            f"and without the representative's state. {len(seeds)} seeds; bounds: "
-            f"`{data.bounds_scope}`."
-        ),
-        tables=out_tables,
-        figures=[adaptive_curves(records, data, scale, seeds), adaptive_bars(reps, mems)],
-        discussion=DISCUSSION,
+    what = (
+        f"Per movement and arm, the healthy participants' normal movements are clustered "
+        f"(Fig. 12); each cluster's representative learns its LnFwr compensatory → normal "
+        f"movement from scratch for {n} cycles, and each other member learns its own with "
+        f"and without the representative's state. {len(seeds)} seeds; bounds: "
+        f"`{data.bounds_scope}`."
     )
+    figures = [adaptive_curves(records, data, scale, seeds), adaptive_bars(reps, mems)]
+    title = "Adaptive learning in rehabilitation (Tables 12–19)"
+    return ExperimentResult(EXPERIMENT, title, what, out_tables, figures, DISCUSSION)
 
 
 DISCUSSION = [

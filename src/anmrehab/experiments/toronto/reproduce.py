@@ -20,8 +20,7 @@ from anmrehab.experiments.framework.store import run_specs
 from anmrehab.experiments.toronto import adaptive, progressive
 from anmrehab.experiments.toronto.data import TorontoData, banner
 from anmrehab.experiments.toronto.scales import SCALES, TorontoScale
-from anmrehab.report.document import Report, fmt_seconds
-from anmrehab.report.document import write_report as write_document
+from anmrehab.report import document
 
 __all__ = [
     "COMMAND",
@@ -83,11 +82,11 @@ def header_lines(manifest: dict) -> list[str]:
     st = manifest.get("settings", {})
     sc = st.get("scale", {})
     stop = sc.get("stop", {})
-    m = manifest.get("machine", {})
     inv = manifest.get("invocations", [{}])[-1]
     seeds = st.get("seeds", [])
     data = st.get("data", {})
-    lines = [
+    seconds = document.fmt_seconds
+    return [
         f"- anmrehab {st.get('anmrehab_version', '?')}, scale **{sc.get('name', '?')}** "
         f"({sc.get('description', '')}), {len(seeds)} seeds ({', '.join(map(str, seeds))}).",
         f"- Command: `{COMMAND} --scale {sc.get('name', '?')} --seeds {len(seeds)} "
@@ -96,11 +95,10 @@ def header_lines(manifest: dict) -> list[str]:
         + ("**synthetic**" if data.get("synthetic") else "real recordings")
         + f" (digest `{data.get('digest', '?')}`); learner bounds: "
         f"`{st.get('bounds_scope', '?')}`.",
-        f"- Machine: {m.get('cpu', '?')}, {m.get('cores', '?')} cores, {m.get('platform', '?')}, "
-        f"Python {m.get('python', '?')}, numpy {m.get('numpy', '?')}, numba {m.get('numba', '?')}.",
+        document.machine_line(manifest),
         f"- Runs: {manifest.get('runs_total', '?')} ({manifest.get('cycles_total', 0):,} "
-        f"learning cycles at most); wall time {fmt_seconds(manifest.get('wall_time_s'))}, run "
-        f"time summed over runs {fmt_seconds(manifest.get('run_time_s'))}.",
+        f"learning cycles at most); wall time {seconds(manifest.get('wall_time_s'))}, run "
+        f"time summed over runs {seconds(manifest.get('run_time_s'))}.",
         f"- Cycle counts: {sc.get('adaptive_cycles')} per adaptive run (Tables 12–19) and as "
         f"the fixed budget (Tables 22–23); until no improvement: ≤ "
         f"{100 * stop.get('min_improvement', 0):g} % better over {stop.get('patience')} "
@@ -108,24 +106,12 @@ def header_lines(manifest: dict) -> list[str]:
         f"{sc.get('stages_k')} intermediate trajectories; stage inputs "
         + ", ".join(f"`{s}`" for s in sc.get("stage_inputs", []))
         + ".",
-        "- ANM parameters (digest `"
-        + str(st.get("params_digest", "?"))
-        + "`): "
-        + ", ".join(f"`{k}={v}`" for k, v in st.get("params", {}).items())
-        + ".",
+        *document.params_lines(st),
     ]
-    if sc.get("overrides"):
-        lines.append(
-            "- Overrides at this scale: "
-            + ", ".join(f"`{k}={v}`" for k, v in sc["overrides"].items())
-            + "."
-        )
-    return lines
 
 
 READING = [
-    "Ours: the median across seeds with the inter-quartile range in brackets; the paper: its "
-    "single run, in the column marked (paper).",
+    document.OURS_AND_PAPER,
     "DTW (Eq. 3) is the sum of the per-axis DTWs of the hand's x, y and z, in metres of Kinect "
     "coordinates (relative to SpineBase). The paper's Toronto DTWs are in unstated units of its "
     "Eq. 2 outputs, so raw DTWs are not comparable across the two; improvement rates and who "
@@ -146,7 +132,7 @@ def _flag(manifest: dict) -> str | None:
 
 
 #: How the Toronto report looks; synthetic data flags every file.
-REPORT = Report(
+REPORT = document.Report(
     title="Toronto reproduction: Tables 12–19 and 22–25",
     header=header_lines,
     reading=READING,
@@ -157,7 +143,7 @@ REPORT = Report(
 def write_report(out, sections, manifest: dict, *, figures: bool = True) -> list[Path]:
     """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``report.md`` and
     ``report.html``, labelled synthetic when the data is."""
-    return write_document(out, sections, manifest, REPORT, figures=figures)
+    return document.write_report(out, sections, manifest, REPORT, figures=figures)
 
 
 def reproduce_toronto(

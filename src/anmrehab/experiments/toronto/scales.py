@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from anmrehab.anm import ANMParams
 from anmrehab.errors import OptionError
-from anmrehab.experiments.framework.scale import Scale, ScaleRegistry
+from anmrehab.experiments.framework.scale import Scale, ScaleRegistry, reduced_anm
 from anmrehab.rehab.progressive import STAGE_INPUTS, StopRule
 
 __all__ = ["SCALES", "TorontoScale", "get_scale"]
@@ -67,12 +67,7 @@ SCALES = ScaleRegistry(
             "cycles",
             adaptive_cycles=6,
             stop=StopRule(patience=3, min_improvement=0.01, max_cycles=8),
-            overrides=(
-                ("n_subnets", 4),
-                ("neurons_per_subnet", 9),
-                ("n_high_level", 4),
-                ("block", 4),
-            ),
+            overrides=reduced_anm(9),
             default_seeds=2,
         ),
         TorontoScale(

@@ -4,8 +4,8 @@ Reports, per setting, the median and spread (min–max, interquartile range) of
 
 - the improvement rate (Eq. 4) between cycle 1 and cycle 600, against the paper's 73 %
   (Table 3, up-lift);
-- the final DTW divided by the best-constant DTW (SPEC §1.4): a learner worse than a flat line
-  (ratio ≥ 1) has learned nothing.
+- the final DTW divided by the best-constant DTW (docs/model.md §9): a learner worse than a
+  flat line (ratio ≥ 1) has learned nothing.
 
 It compares the two ways a silent motor group can be decoded (``silent="top"``, the equation
 at t = 1, and ``silent="rest"``, the rest angle) so the default is chosen by evidence.

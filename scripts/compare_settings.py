@@ -1,8 +1,8 @@
 """Compare ANM settings on Artificial World self-mapping tasks, over many seeds.
 
 Each setting learns each task (input = target = one Artificial World movement) for a number of
-cycles from each seed; the figure compared is final DTW / best-constant DTW (SPEC §1.4), lower
-is better, with a paired Wilcoxon test between the first two settings (pairs: same task and
+cycles from each seed; the figure compared is final DTW / best-constant DTW (docs/model.md §9),
+lower is better, with a paired Wilcoxon test between the first two settings (pairs: same task and
 seed). This is how parameter defaults are chosen by evidence (docs/deviations.md).
 
 Usage:

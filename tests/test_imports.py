@@ -134,7 +134,8 @@ def local_imports(root: Path) -> list[str]:
     bad = []
     for name, path in modules(root).items():
         tree = ast.parse(path.read_text(encoding="utf-8"))
-        for mod, line, nested, _ in imports(tree, name, path.name == "__init__.py", top_level=False):
+        is_pkg = path.name == "__init__.py"
+        for mod, line, nested, _ in imports(tree, name, is_pkg, top_level=False):
             if nested and mod.split(".")[0] not in OPTIONAL:
                 bad.append(f"{path.relative_to(root.parent)}:{line} {mod}")
     return bad
@@ -207,4 +208,4 @@ def test_the_checkers_find_what_they_look_for(tmp_path):
 @pytest.mark.parametrize("name", ["anmrehab.cli", "anmrehab.experiments", "anmrehab.anm"])
 def test_the_graph_sees_the_package(name):
     graph = import_graph(PACKAGE)
-    assert name in graph and graph[name], name
+    assert graph.get(name), name

@@ -45,7 +45,7 @@ CHECKPOINT = "checkpoint.npz"
 
 def default_params(kind: str) -> ANMParams:
     """The paper's configuration for a task kind: 32 neurons (4 groups) for the arm, 33 (3 groups)
-    for Cartesian trajectories (SPEC §1.1)."""
+    for Cartesian trajectories (docs/model.md §1)."""
     return ANMParams(neurons_per_subnet=32 if kind == "arm" else 33)
 
 

@@ -61,7 +61,7 @@ class _TargetMixin:
         return {"points": int(bad.any(axis=1).sum()), "lo": lo.tolist(), "hi": hi.tolist()}
 
     def best_constant_dtw(self) -> float:
-        """DTW of the per-axis median of the target (SPEC §1.4): the flat line to beat."""
+        """DTW of the per-axis median of the target (docs/model.md §9): the flat line to beat."""
         return best_constant_dtw(self.target)
 
 

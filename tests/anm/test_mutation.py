@@ -121,10 +121,31 @@ def _parity_cycles(params, seed, cycles, n_lines):
     ("params", "n_lines"),
     [
         (ANMParams(n_subnets=8, neurons_per_subnet=6, p_neuron_mutation=0.9), 24),
-        (ANMParams(n_subnets=5, neurons_per_subnet=4, grid=3, n_readin=2, n_readout=2,
-                   p_empty=0.5, p_neuron_mutation=1.0), 1),  # fmt: skip
-        (ANMParams(n_subnets=4, neurons_per_subnet=4, grid=2, n_readin=1, n_readout=1,
-                   p_empty=0.3, p_neuron_mutation=1.0, levels=1), 3),  # fmt: skip
+        (
+            ANMParams(
+                n_subnets=5,
+                neurons_per_subnet=4,
+                grid=3,
+                n_readin=2,
+                n_readout=2,
+                p_empty=0.5,
+                p_neuron_mutation=1.0,
+            ),
+            1,
+        ),
+        (
+            ANMParams(
+                n_subnets=4,
+                neurons_per_subnet=4,
+                grid=2,
+                n_readin=1,
+                n_readout=1,
+                p_empty=0.3,
+                p_neuron_mutation=1.0,
+                levels=1,
+            ),
+            3,
+        ),
     ],
     ids=["default-sized", "one-input-line", "crowded-2x2"],
 )

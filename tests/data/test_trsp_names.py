@@ -1,4 +1,4 @@
-"""The TRSP folder-name grammar (SPEC §5)."""
+"""The TRSP folder-name grammar (docs/model.md §13)."""
 
 import pytest
 

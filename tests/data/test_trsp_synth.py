@@ -19,7 +19,6 @@ from anmrehab.data.trsp.synth import (
 )
 from anmrehab.errors import DatasetError, OptionError
 
-
 START = "<!-- synth-params:start -->\n"
 END = "<!-- synth-params:end -->"
 

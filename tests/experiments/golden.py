@@ -9,8 +9,20 @@ from __future__ import annotations
 from anmrehab.experiments.framework.history import encode_history
 
 
-def stage(history, *, label="", input="", target="", after=None, best_constant=1.0,
-          carry_over=None, snapshots=None, start_cycle=0, stopped="budget", **extra) -> dict:  # fmt: skip
+def stage(
+    history,
+    *,
+    label="",
+    input="",
+    target="",
+    after=None,
+    best_constant=1.0,
+    carry_over=None,
+    snapshots=None,
+    start_cycle=0,
+    stopped="budget",
+    **extra,
+) -> dict:
     """One stage record of the ANM engine with best-so-far ``history`` (one value a cycle)."""
     h = [float(v) for v in history]
     return {
@@ -31,8 +43,16 @@ def stage(history, *, label="", input="", target="", after=None, best_constant=1
     }
 
 
-def leg(history, *, label="", budget=None, best_constant=1.0, carry_over=None, wall_s=0.5,
-        unreachable=None) -> dict:  # fmt: skip
+def leg(
+    history,
+    *,
+    label="",
+    budget=None,
+    best_constant=1.0,
+    carry_over=None,
+    wall_s=0.5,
+    unreachable=None,
+) -> dict:
     """One stage record of the learner engine: ``history`` has one value per evaluation."""
     h = [float(v) for v in history]
     info = {} if unreachable is None else {"unreachable": unreachable}

@@ -15,8 +15,14 @@ from tests.experiments.golden import leg, records, row
 ALL4 = world.ALL4
 PAIR = f"{ALL4}>up-lift"
 #: source 1 cycle, target 2, world runs 3 cycles (6 evaluations), progressive 3 cycles
-SCALE = CompareScale("golden", "hand-built records", source_cycles=1, target_cycles=2,
-                     progressive_cycles=3, combos=(ALL4, "up-lift"))  # fmt: skip
+SCALE = CompareScale(
+    "golden",
+    "hand-built records",
+    source_cycles=1,
+    target_cycles=2,
+    progressive_cycles=3,
+    combos=(ALL4, "up-lift"),
+)
 RECORDS = records(
     ("world", "anm/up-lift", 0, [leg([12, 10, 9, 7, 6, 5], best_constant=10, wall_s=1.0)]),
     ("world", "anm/up-lift", 1, [leg([20, 18, 15, 12, 11, 8], best_constant=10, wall_s=3.0)]),
@@ -24,15 +30,27 @@ RECORDS = records(
     ("world", "random/up-lift", 1, [leg([16, 15, 14, 13, 12, 7], best_constant=10)]),
     ("world", "constant/up-lift", 0, [leg([10], budget=6, best_constant=10)]),
     ("world", "constant/up-lift", 1, [leg([10], budget=6, best_constant=10)]),
-    ("transfer", f"anm/from-{ALL4}", 0,
-     [leg([30, 25], label=ALL4), leg([9, 8, 6, 4], label="up-lift", carry_over=9.5,
-                                     best_constant=10)]),
+    (
+        "transfer",
+        f"anm/from-{ALL4}",
+        0,
+        [
+            leg([30, 25], label=ALL4),
+            leg([9, 8, 6, 4], label="up-lift", carry_over=9.5, best_constant=10),
+        ],
+    ),
     ("direct", f"anm/{PAIR}", 0, [leg([15, 12, 10, 9, 8, 7], label="direct", best_constant=10)]),
-    ("progressive", f"anm/{PAIR}", 0,
-     [leg([14, 13], label="path1", best_constant=9),
-      leg([12, 11], label="path2", carry_over=12.5, best_constant=9.5),
-      leg([10, 6], label="normal", carry_over=10.5, best_constant=10)]),
-)  # fmt: skip
+    (
+        "progressive",
+        f"anm/{PAIR}",
+        0,
+        [
+            leg([14, 13], label="path1", best_constant=9),
+            leg([12, 11], label="path2", carry_over=12.5, best_constant=9.5),
+            leg([10, 6], label="normal", carry_over=10.5, best_constant=10),
+        ],
+    ),
+)
 
 
 @pytest.fixture(scope="module")

@@ -24,7 +24,7 @@ SCALE = TorontoScale(
     stage_inputs=("previous_output", "compensatory"),
 )
 ZERO = np.zeros((30, 3))
-SHIFTED = ZERO + [0.1, 0.0, 0.0]  # 0.1 m along x at every point
+SHIFTED = ZERO + np.array([0.1, 0.0, 0.0])  # 0.1 m along x at every point
 
 
 def _data() -> TorontoData:
@@ -34,18 +34,31 @@ def _data() -> TorontoData:
         subjects=("H01", "H05"),
     )
     bounds = np.array([[-1.0, -1.0, -1.0], [1.0, 1.0, 1.0]])
-    td = TaskData("Fwr_Bck", "L", bounds, bounds, clusters,
-                  normal={"H05": ZERO, "H01": SHIFTED}, compensatory={"H05": ZERO, "H01": ZERO})  # fmt: skip
+    td = TaskData(
+        "Fwr_Bck",
+        "L",
+        bounds,
+        bounds,
+        clusters,
+        normal={"H05": ZERO, "H01": SHIFTED},
+        compensatory={"H05": ZERO, "H01": ZERO},
+    )
     return TorontoData({TASK: td}, {"synthetic": True}, "movement_side")
 
 
 ADAPTIVE = records(
-    ("toronto_adaptive", rep_key(TASK, 1, "H05"), 0,
-     [stage([10, 8, 5], label="H05", best_constant=4),
-      stage([7, 6, 4], label="H01", after=0, carry_over=7.5, best_constant=2)]),
+    (
+        "toronto_adaptive",
+        rep_key(TASK, 1, "H05"),
+        0,
+        [
+            stage([10, 8, 5], label="H05", best_constant=4),
+            stage([7, 6, 4], label="H01", after=0, carry_over=7.5, best_constant=2),
+        ],
+    ),
     ("toronto_adaptive", f"{TASK}.H05-dataset-bounds", 0, [stage([11, 9, 6], label="H05")]),
     ("toronto_adaptive", f"{TASK}.H01-scratch", 0, [stage([12, 11, 9, 8, 6, 5], label="H01")]),
-)  # fmt: skip
+)
 
 
 def _adaptive():
@@ -95,26 +108,77 @@ def test_the_summary_and_the_bounds_table():
 #: The long direct run (3 stages × 6 = 18 cycles). It is read at N = 3 (15), where the stop
 #: rule (2 cycles, 1 %) stops it: at cycle 8, 8.93 is within 1 % of cycle 6's 9 (0.07 ≤ 0.09),
 #: while at cycle 7, 8.95 against cycle 5's 10 is not; and at 12 cycles (8.89).
-DIRECT = [20, 18, 15, 12, 10, 9, 8.95, 8.93, 8.92, 8.91, 8.9, 8.89, 8.88, 8.87, 8.86, 8.85,
-          8.84, 8.83]  # fmt: skip
+DIRECT = [
+    20,
+    18,
+    15,
+    12,
+    10,
+    9,
+    8.95,
+    8.93,
+    8.92,
+    8.91,
+    8.9,
+    8.89,
+    8.88,
+    8.87,
+    8.86,
+    8.85,
+    8.84,
+    8.83,
+]
 KEY = f"{TASK}.H05-progressive"
 PROGRESSIVE = records(
     ("toronto_progressive", f"{TASK}.H05-direct", 0, [stage(DIRECT, best_constant=4)], [1.8]),
-    ("toronto_progressive", f"{KEY}-previous_output-fixed", 0,
-     [stage([9], label="path1", best_constant=3),
-      stage([7], label="path2", after=0, carry_over=8, best_constant=2.5),
-      stage([6], label="normal", after=1, carry_over=6.5, best_constant=2)], [0.1, 0.1, 0.1]),
-    ("toronto_progressive", f"{KEY}-previous_output-until", 0,
-     [stage([9, 8.5, 8.2, 8.1], label="path1", best_constant=3, stopped="no_improvement"),
-      stage([7.9, 7.5, 7.4], label="path2", after=0, carry_over=8, best_constant=2.5,
-            stopped="no_improvement"),
-      stage([7.3, 7.0, 6.8, 6.7, 6.65], label="normal", after=1, carry_over=7.35,
-            best_constant=2, stopped="max_cycles")], [0.4, 0.3, 0.5]),
-    ("toronto_progressive", f"{KEY}-compensatory-fixed", 0,
-     [stage([9], label="path1", best_constant=3),
-      stage([5], label="path2", after=0, carry_over=5.5, best_constant=2.5),
-      stage([4], label="normal", after=1, carry_over=4.5, best_constant=2)], [0.1, 0.1, 0.1]),
-)  # fmt: skip
+    (
+        "toronto_progressive",
+        f"{KEY}-previous_output-fixed",
+        0,
+        [
+            stage([9], label="path1", best_constant=3),
+            stage([7], label="path2", after=0, carry_over=8, best_constant=2.5),
+            stage([6], label="normal", after=1, carry_over=6.5, best_constant=2),
+        ],
+        [0.1, 0.1, 0.1],
+    ),
+    (
+        "toronto_progressive",
+        f"{KEY}-previous_output-until",
+        0,
+        [
+            stage([9, 8.5, 8.2, 8.1], label="path1", best_constant=3, stopped="no_improvement"),
+            stage(
+                [7.9, 7.5, 7.4],
+                label="path2",
+                after=0,
+                carry_over=8,
+                best_constant=2.5,
+                stopped="no_improvement",
+            ),
+            stage(
+                [7.3, 7.0, 6.8, 6.7, 6.65],
+                label="normal",
+                after=1,
+                carry_over=7.35,
+                best_constant=2,
+                stopped="max_cycles",
+            ),
+        ],
+        [0.4, 0.3, 0.5],
+    ),
+    (
+        "toronto_progressive",
+        f"{KEY}-compensatory-fixed",
+        0,
+        [
+            stage([9], label="path1", best_constant=3),
+            stage([5], label="path2", after=0, carry_over=5.5, best_constant=2.5),
+            stage([4], label="normal", after=1, carry_over=4.5, best_constant=2),
+        ],
+        [0.1, 0.1, 0.1],
+    ),
+)
 
 
 def _progressive():

@@ -37,11 +37,33 @@ def _snap(dtw_, r2):
 
 
 PERPETUAL = records(
-    ("perpetual", "up-lift", 0, [stage([10, 9, 7, 6, 4, 3], target="up-lift", best_constant=5,
-                                       snapshots={"3": _snap(7, 0.5), "6": _snap(3, 0.8)})]),
-    ("perpetual", "up-lift", 1, [stage([20, 16, 12, 10, 9, 8], target="up-lift", best_constant=5,
-                                       snapshots={"3": _snap(12, 0.1), "6": _snap(8, 0.3)})]),
-)  # fmt: skip
+    (
+        "perpetual",
+        "up-lift",
+        0,
+        [
+            stage(
+                [10, 9, 7, 6, 4, 3],
+                target="up-lift",
+                best_constant=5,
+                snapshots={"3": _snap(7, 0.5), "6": _snap(3, 0.8)},
+            )
+        ],
+    ),
+    (
+        "perpetual",
+        "up-lift",
+        1,
+        [
+            stage(
+                [20, 16, 12, 10, 9, 8],
+                target="up-lift",
+                best_constant=5,
+                snapshots={"3": _snap(12, 0.1), "6": _snap(8, 0.3)},
+            )
+        ],
+    ),
+)
 
 
 # ----------------------------------------------------------------------------- Table 3
@@ -65,7 +87,8 @@ def test_table3_reads_the_report_cycle_and_the_end():
     # the paper's Table 3, row Up-lift: 2.9 at cycle 600, 73.2 %, R² 0.80
     assert (s["paper_dtw_600"], s["paper_improvement_rate_pct"], s["paper_r2"]) == (2.9, 73.2, 0.8)
     shown = display_frame(t3).iloc[0]
-    assert shown["DTW at cycle 3"] == "9.50 [8.25–10.75]" and shown["DTW at cycle 600 (paper)"] == "2.90"
+    assert shown["DTW at cycle 3"] == "9.50 [8.25–10.75]"
+    assert shown["DTW at cycle 600 (paper)"] == "2.90"
 
 
 def test_r2_per_axis_by_hand():
@@ -74,7 +97,7 @@ def test_r2_per_axis_by_hand():
     # x and z are matched exactly: R² 1 each; y does not move (variance 0) and is missed: 0
     assert perpetual.r2_per_axis(target, pred) == pytest.approx(2 / 3)
     # x alone off by 1 at one point: ss_res 1, ss_tot = 1 + 0 + 1 = 2 → 0.5; (0.5 + 1 + 1) / 3
-    assert perpetual.r2_per_axis(target, target + [[0, 0, 0], [0, 0, 0], [1, 0, 0]]) == (
+    assert perpetual.r2_per_axis(target, target + np.array([[0, 0, 0], [0, 0, 0], [1, 0, 0]])) == (
         pytest.approx(2.5 / 3)
     )
 
@@ -83,14 +106,26 @@ def test_r2_per_axis_by_hand():
 TRANSFER = {
     **PERPETUAL,
     **records(
-        ("transfer", f"from-{ALL4}", 0, [stage([9, 8], target=ALL4),
-                                          stage([6, 5, 2], target="up-lift", after=0,
-                                                carry_over=6.5, best_constant=5)]),
-        ("transfer", f"from-{ALL4}", 1, [stage([9, 8], target=ALL4),
-                                          stage([25, 15, 10], target="up-lift", after=0,
-                                                carry_over=30, best_constant=5)]),
+        (
+            "transfer",
+            f"from-{ALL4}",
+            0,
+            [
+                stage([9, 8], target=ALL4),
+                stage([6, 5, 2], target="up-lift", after=0, carry_over=6.5, best_constant=5),
+            ],
+        ),
+        (
+            "transfer",
+            f"from-{ALL4}",
+            1,
+            [
+                stage([9, 8], target=ALL4),
+                stage([25, 15, 10], target="up-lift", after=0, carry_over=30, best_constant=5),
+            ],
+        ),
     ),
-}  # fmt: skip
+}
 
 
 def test_table8_reads_the_perpetual_run_at_1_n_and_source_plus_n():
@@ -129,24 +164,51 @@ def test_table8_reads_the_perpetual_run_at_1_n_and_source_plus_n():
 # ----------------------------------------------------------------------------- Tables 4–7
 def _adaptive_run(seed, values):
     """The six stages below T (adaptive.stages_for): (first, final, carry-over, best const)."""
-    labels = [f"{ALL4}>{T}", f"{ALL4}>{T}>{P}", f"{ALL4}>{T}>shrug", f"{ALL4}>{T}>up-lift",
-              f"{ALL4}>{T}>{P}>shrug", f"{ALL4}>{T}>{P}>up-lift"]  # fmt: skip
+    labels = [
+        f"{ALL4}>{T}",
+        f"{ALL4}>{T}>{P}",
+        f"{ALL4}>{T}>shrug",
+        f"{ALL4}>{T}>up-lift",
+        f"{ALL4}>{T}>{P}>shrug",
+        f"{ALL4}>{T}>{P}>up-lift",
+    ]
     io = [(ALL4, T), (T, P), (T, "shrug"), (T, "up-lift"), (P, "shrug"), (P, "up-lift")]
     after = [None, 0, 0, 0, 1, 1]
     stages = []
     for lab, (inp, tgt), a, (first, final, carry, bc) in zip(labels, io, after, values):
         hist = [first, first - (first - final) / 3, first - 2 * (first - final) / 3, final]
-        stages.append(stage(hist, label=lab, input=inp, target=tgt, after=a, carry_over=carry,
-                            best_constant=bc))  # fmt: skip
+        stages.append(
+            stage(
+                hist, label=lab, input=inp, target=tgt, after=a, carry_over=carry, best_constant=bc
+            )
+        )
     return ("adaptive", T, seed, stages)
 
 
 ADAPTIVE = records(
-    _adaptive_run(0, [(10, 4, None, 8), (9, 3, 12, 6), (8, 2, 9, 4), (7, 5, 7.5, 5),
-                      (6, 1, 6.5, 4), (5, 4, 5.5, 5)]),
-    _adaptive_run(1, [(20, 6, None, 8), (12, 4, 14, 6), (10, 3, 11, 4), (9, 6, 9.5, 5),
-                      (8, 2, 8.5, 4), (7, 5, 7.5, 5)]),
-)  # fmt: skip
+    _adaptive_run(
+        0,
+        [
+            (10, 4, None, 8),
+            (9, 3, 12, 6),
+            (8, 2, 9, 4),
+            (7, 5, 7.5, 5),
+            (6, 1, 6.5, 4),
+            (5, 4, 5.5, 5),
+        ],
+    ),
+    _adaptive_run(
+        1,
+        [
+            (20, 6, None, 8),
+            (12, 4, 14, 6),
+            (10, 3, 11, 4),
+            (9, 6, 9.5, 5),
+            (8, 2, 8.5, 4),
+            (7, 5, 7.5, 5),
+        ],
+    ),
+)
 
 
 def test_the_adaptive_stages_are_those_the_records_hold():
@@ -211,13 +273,25 @@ def test_table5_a_single_is_the_third_stage_of_its_chains():
 
 # ----------------------------------------------------------------------------- Tables 9–11
 CROSS = records(
-    ("cross_task", "shrug", 0, [stage([9, 7], target="shrug"),
-                                 stage([6], target="up-lift", after=0, carry_over=6.5,
-                                       best_constant=4)]),
-    ("cross_task", "up-lift", 0, [stage([8, 6], target="up-lift"),
-                                   stage([3], target="shrug", after=0, carry_over=3.5,
-                                         best_constant=2)]),
-)  # fmt: skip
+    (
+        "cross_task",
+        "shrug",
+        0,
+        [
+            stage([9, 7], target="shrug"),
+            stage([6], target="up-lift", after=0, carry_over=6.5, best_constant=4),
+        ],
+    ),
+    (
+        "cross_task",
+        "up-lift",
+        0,
+        [
+            stage([8, 6], target="up-lift"),
+            stage([3], target="shrug", after=0, carry_over=3.5, best_constant=2),
+        ],
+    ),
+)
 
 
 def test_table9_the_first_cycle_after_the_switch():

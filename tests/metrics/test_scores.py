@@ -71,8 +71,8 @@ def test_r2_matches_formula_and_is_unbounded_below():
 
 
 def test_r2_flattens_over_axes():
-    # SPEC §3: one R² over the 3N flattened values, with the mean of all of them; not the average
-    # of three per-axis R² values (scikit-learn's default for (N, 3) arrays).
+    # docs/model.md §9: one R² over the 3N flattened values, with the mean of all of them; not
+    # the average of three per-axis R² values (scikit-learn's default for (N, 3) arrays).
     t = np.column_stack([np.arange(5.0), np.arange(5.0) + 10, np.arange(5.0) + 20])
     p = t + 0.5
     flat = r2_by_hand(t, p)

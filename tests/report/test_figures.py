@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from anmrehab.report.document import Report, write_report
 from anmrehab.report.figures import (
     Band,
     BarFigure,
@@ -18,7 +19,6 @@ from anmrehab.report.figures import (
     ScatterSeries,
     draw,
 )
-from anmrehab.report.document import Report, write_report
 from anmrehab.report.html import inline
 from anmrehab.report.markdown import render_markdown
 from anmrehab.report.tables import Column, Table

@@ -1,4 +1,4 @@
-"""Input encoding and output decoding (SPEC §1.3; the paper's Eq. 1 and Eq. 2).
+"""Input encoding and output decoding (docs/model.md §4–§5; the paper's Eq. 1 and Eq. 2).
 
 **Streaming input.** Each axis of the input trajectory is normalised to [0, 1] with fixed
 bounds and quantised into ``levels`` levels, which gives ``3 · levels`` input lines

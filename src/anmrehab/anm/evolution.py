@@ -1,4 +1,4 @@
-"""Two-level evolutionary learning of the ANM system (SPEC §1.4).
+"""Two-level evolutionary learning of the ANM system (docs/model.md §7; the paper's §2, Fig. 3).
 
 The learner has explicit state (:class:`ANMState`) and one method that advances it by a cycle
 (:meth:`ANM.step`). We chose a stateful object holding an explicit, checkpointable state over

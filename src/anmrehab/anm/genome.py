@@ -1,6 +1,6 @@
 """Genomes of cytoskeletal neurons, stored as arrays over (subnet, neuron, row, column).
 
-One neuron's genome (SPEC §1.2):
+One neuron's genome (docs/model.md §2):
 
 - ``ctype[r, c]`` in {0 empty, 1 C1, 2 C2, 3 C3};
 - ``map_h[r, c]``: a MAP between (r, c) and (r, c+1 mod G);
@@ -61,7 +61,7 @@ class Genome:
 
 
 def random_neuron(params: ANMParams, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
-    """One random neuron (SPEC §1.2, "Random initial neuron")."""
+    """One random neuron (docs/model.md §3)."""
     g = params.grid
     need = max(params.n_readin, params.n_readout)
     while True:

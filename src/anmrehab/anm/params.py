@@ -31,14 +31,14 @@ def _p(default, source: str, doc: str, **kw):
 class ANMParams:
     """Every constant of the ANM system. Frozen: make a new one with :meth:`replace`."""
 
-    # --- §1.1 structure
+    # --- docs/model.md §1 structure
     n_subnets: int = _p(8, "paper", "Comparable subnets: the evolving population.")
     neurons_per_subnet: int = _p(
         32, "paper", "Cytoskeletal neurons per subnet (one per bundle); 33 for Toronto (G = 3)."
     )
     n_high_level: int = _p(8, "default", "High-level reference neurons (masks over bundles).")
 
-    # --- §1.2 one neuron: the cellular automaton
+    # --- docs/model.md §2-3 one neuron: the cellular automaton
     grid: int = _p(8, "lit", "Side of the square, wrap-around grid of one neuron.")
     p_empty: float = _p(0.1, "default", "Chance a site is empty in a random neuron.")
     p_map: float = _p(0.2, "default", "Chance each MAP edge is present in a random neuron.")
@@ -56,7 +56,7 @@ class ANMParams:
     refractory_site: int = _p(8, "default", "Steps a site ignores activations after one.")
     refractory_neuron: int = _p(4, "default", "A neuron fires only if more steps than this passed.")
 
-    # --- §1.3 encoding and decoding
+    # --- docs/model.md §4-5 encoding and decoding
     levels: int = _p(8, "default", "Quantisation levels per input axis (3·levels input lines).")
     delta_in: int = _p(4, "default", "Steps between presented input points.")
     tail_steps: int = _p(
@@ -77,11 +77,11 @@ class ANMParams:
         choices=("top", "rest"),
     )
 
-    # --- §1.4 evolution
+    # --- docs/model.md §6-7 evolution
     p_neuron_mutation: float = _p(
         0.4,
         "default",
-        "Chance each neuron of a mutated copy is mutated (in one class). SPEC's 0.2 measured "
+        "Chance each neuron of a mutated copy is mutated (in one class). Our first 0.2 measured "
         "worse over 200 paired runs (docs/deviations.md).",
     )
     p_mask_flip: float = _p(1 / 32, "default", "Chance each mask bit flips (at least one flips).")

@@ -1,4 +1,4 @@
-"""The humanoid robot arm that stands in for the paper's V-REP arm (SPEC §2).
+"""The humanoid robot arm that stands in for the paper's V-REP arm (docs/model.md §11).
 
 - :mod:`~anmrehab.arm.joints`: the joint table, the single source of truth.
 - :mod:`~anmrehab.arm.kinematics`: forward kinematics (NumPy reference, numba kernels, and the

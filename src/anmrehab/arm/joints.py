@@ -1,4 +1,5 @@
-"""The joint table of the 7-joint humanoid right arm: the single source of truth (SPEC §2).
+"""The joint table of the 7-joint humanoid right arm, the single source of truth
+(docs/model.md §11).
 
 The MuJoCo model (:mod:`anmrehab.arm.mjcf`) and the forward kinematics
 (:mod:`anmrehab.arm.kinematics`) are both built from :data:`JOINTS`; nothing else types a
@@ -18,7 +19,7 @@ Frames and conventions
   direction of the movement it is named after: shrug up, swing forward / inward across the body,
   side-lift out to the side and up, up-lift forward and up, elbow / wrist / fingers flexion.
 - ``lower``/``upper`` are the joint limits, which are also the working range that the ANM's
-  output sigmoid is mapped onto (SPEC §1.3, "Output range").
+  output sigmoid is mapped onto (docs/model.md §5, "output range").
 
 Rows sharing a ``link`` move one rigid body: they have a zero offset (they sit at the same
 point, like the three shoulder motors) and MuJoCo applies them in order, exactly as nested
@@ -67,10 +68,10 @@ class Joint:
     lower: float  # lower limit = start of the working range, deg
     upper: float  # upper limit = end of the working range, deg
     movement: str  # what a positive angle does
-    muscle: str  # the muscle it stands for (SPEC §2 table), or "" for joints 5-7
+    muscle: str  # the muscle it stands for (docs/model.md §11), or "" for joints 5-7
 
 
-# SPEC §2: motors 1-4 move the arm; joints 5-7 are our [default] elbow, wrist and fingers.
+# docs/model.md §11: motors 1-4 move the arm; joints 5-7 are our [default] elbow, wrist and fingers.
 # Lengths [default]: shoulder girdle 0.18 m, upper arm 0.30 m, forearm 0.26 m, hand to
 # fingertip 0.18 m (palm 0.10 m to the knuckles + fingers 0.08 m).
 JOINTS: tuple[Joint, ...] = (
@@ -101,7 +102,7 @@ LINK_RADII: dict[str, float] = {
 }
 
 N_JOINTS: int = len(JOINTS)
-#: Motors 1-4 are the first four joints; the learner drives only these (SPEC §1.3).
+#: Motors 1-4 are the first four joints; the learner drives only these (docs/model.md §5).
 N_MOTORS: int = 4
 
 JOINT_NAMES: tuple[str, ...] = tuple(j.name for j in JOINTS)
@@ -126,7 +127,7 @@ LIMITS_DEG: np.ndarray = _frozen([(j.lower, j.upper) for j in JOINTS])
 MOTOR_RANGES: np.ndarray = _frozen(LIMITS_DEG[:N_MOTORS])
 #: (4,) rest angles of motors 1-4, deg (all 0).
 MOTOR_REST: np.ndarray = _frozen(REST_DEG[:N_MOTORS])
-#: (3,) fingertip (the recorded end-point, SPEC §2) in the frame of the last joint, m.
+#: (3,) fingertip (the recorded end-point, docs/model.md §11) in the frame of the last joint, m.
 TIP_OFFSET: np.ndarray = _frozen([0.0, 0.0, -0.08])
 
 

@@ -331,6 +331,6 @@ def workspace_bounds() -> tuple[np.ndarray, np.ndarray]:
     Joints 5-7 rest. Computed once per process: a 25⁴ grid over :data:`MOTOR_RANGES`, each of
     the six extremes then polished by bounded local optimisation from its 2 best nodes. The
     box is exact, not padded (its front face, x = 0.729 m, is the shoulder-to-fingertip
-    distance). The ANM learner normalises Artificial World inputs with it (SPEC §1.3).
+    distance). The ANM learner normalises Artificial World inputs with it (docs/model.md §4).
     """
     return _workspace_bounds()

@@ -1,4 +1,4 @@
-"""The MuJoCo model of the arm, generated from the joint table (SPEC §2).
+"""The MuJoCo model of the arm, generated from the joint table (docs/model.md §11).
 
 :func:`build_mjcf` writes an MJCF document from :data:`~anmrehab.arm.joints.JOINTS`:
 

@@ -1,9 +1,9 @@
 """The Artificial World movements: shrug, swing, side-lift, up-lift and their 15 combinations.
 
-SPEC §2 [default]: a movement takes its motor from rest to a preset angle and back once, with a
-minimum-jerk profile, inside the 15 s window; presets are shrug 25°, swing 45°, side-lift 80°,
-up-lift 90°. A combination moves its motors at the same time [paper]. The fingertip is recorded
-every 300 ms, 50 points (t = 0, 0.3, …, 14.7 s) [paper].
+docs/model.md §11 [ours]: a movement takes its motor from rest to a preset angle and back
+once, with a minimum-jerk profile, inside the 15 s window; presets are shrug 25°, swing 45°,
+side-lift 80°, up-lift 90°. A combination moves its motors at the same time [paper]. The
+fingertip is recorded every 300 ms, 50 points (t = 0, 0.3, …, 14.7 s) [paper].
 
 One movement of amplitude ``A``, onset ``t0`` and duration ``D`` (out and back) is
 
@@ -47,7 +47,7 @@ __all__ = [
     "world_trajectory",
 ]
 
-#: The four movements in canonical order; movement i drives motor i + 1 (SPEC §2 table).
+#: The four movements in canonical order; movement i drives motor i + 1 (docs/model.md §11).
 MOVEMENTS: tuple[str, ...] = MOTOR_NAMES
 #: Preset amplitudes, deg [default].
 AMPLITUDES: dict[str, float] = {"shrug": 25.0, "swing": 45.0, "side-lift": 80.0, "up-lift": 90.0}

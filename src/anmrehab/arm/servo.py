@@ -1,6 +1,6 @@
 """Servo mode: drive the MuJoCo arm with position actuators along commanded angle profiles.
 
-This is the stand-in for running the paper's V-REP arm (SPEC §2): the angle samples (every
+This is the stand-in for running the paper's V-REP arm (docs/model.md §11): the angle samples (every
 ``dt`` = 0.3 s) are interpolated linearly at the physics timestep, fed to the position
 actuators, and the fingertip site is sampled every ``dt``. The kinematic path
 (:func:`anmrehab.arm.kinematics.forward`) is what an ideal servo would give; servo mode measures

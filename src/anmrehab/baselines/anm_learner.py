@@ -7,8 +7,8 @@ cycle ``params.n_high_level`` masks; 8 each by default), so a budget that is not
 8 is used only down to the last whole cycle.
 
 A task whose G groups do not divide ``neurons_per_subnet`` gets the next multiple of G (33 for
-a Cartesian task with G = 3, SPEC §1.1). A warm start is the ANM's own transfer: the whole end
-state (genomes, spike cache, masks, elite) starts the new task through ``ANM(state=…,
+a Cartesian task with G = 3, docs/model.md §1). A warm start is the ANM's own transfer: the
+whole end state (genomes, spike cache, masks, elite) starts the new task through ``ANM(state=…,
 transfer=True)``, which re-encodes the input and re-evaluates the elite (the carry-over). The
 cycle counter carries on; the new run draws from the ``rng`` it is given.
 """
@@ -51,7 +51,7 @@ def cycle_cost(anm: ANM) -> int:
 @register("anm")
 @dataclass(frozen=True)
 class ANMLearner:
-    """The artificial neuromolecular system (SPEC §1), counted in fitness evaluations."""
+    """The artificial neuromolecular system (docs/model.md), counted in fitness evaluations."""
 
     params: ANMParams = field(default_factory=ANMParams)
 

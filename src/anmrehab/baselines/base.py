@@ -14,7 +14,7 @@ RNG). ``start`` is the :class:`History` of an earlier run of the same learner: a
 **Counting.** Every learner sees the task through an :class:`Evaluator`, which counts calls to
 ``fitness`` and refuses any beyond the budget. ``history.best[i]`` is the best fitness after
 evaluation ``i + 1``. A warm start first evaluates the carried solution on the new task, the
-**carry-over** DTW (SPEC §1.4, "Switching task"). That one evaluation is recorded in
+**carry-over** DTW (docs/model.md §8). That one evaluation is recorded in
 ``history.carry_over`` and is *not* charged to the budget, for every learner alike; the
 best-so-far starts from it.
 

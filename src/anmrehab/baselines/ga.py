@@ -1,7 +1,7 @@
 """A plain genetic algorithm: the ANM's evaluate–copy–mutate loop without the neurons.
 
 This is the ablation that asks whether the cellular-automaton neurons add anything. The loop is
-the ANM's cytoskeletal cycle (SPEC §1.4), acting directly on control points
+the ANM's cytoskeletal cycle (docs/model.md §7), acting directly on control points
 (:mod:`anmrehab.baselines.controls`) instead of on neurons whose spike trains are decoded:
 
 1. *Evaluate* every individual of the population.

@@ -1,7 +1,7 @@
 """Random search: random ANM subnets, as many as the evaluations allow. What evolution adds.
 
 Each evaluation is a fresh random subnet drawn exactly as the ANM draws its initial population
-(:func:`anmrehab.anm.genome.random_genome`, SPEC §1.2 "Random initial neuron"), simulated and
+(:func:`anmrehab.anm.genome.random_genome`, docs/model.md §3), simulated and
 decoded by the ANM's own code (it builds :class:`anmrehab.anm.ANM` objects of up to
 ``params.n_subnets`` random subnets and reads their spike trains), with every bundle enabled,
 as the ANM's initial masks are. The best subnet seen is kept.

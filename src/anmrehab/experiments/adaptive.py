@@ -1,7 +1,8 @@
 """Adaptive learning, Tables 4–7 (§4.1.2): from higher- to lower-DOF movements, 4 → 3 → 2 → 1.
 
 A stage's input is the higher-DOF movement and its target a lower-DOF one; each stage starts
-from the state the previous stage reached (SPEC §4), learning ``scale.adaptive_cycles`` cycles.
+from the state the previous stage reached (docs/model.md §12), learning ``scale.adaptive_cycles``
+cycles.
 One run per (triple T, seed) holds the tree of stages below T:
 
 - ``4>T``: from scratch, input the 4-DOF movement, target T (Table 4; Table 5's triples);
@@ -12,7 +13,7 @@ One run per (triple T, seed) holds the tree of stages below T:
 
 (Stage labels are these paths, with the movements' names and ``4`` the 4-DOF movement.)
 
-Table 5 ("from four to three, then to two, and finally to one") follows the SPEC's chains of
+Table 5 ("from four to three, then to two, and finally to one") follows the chains of
 subsets: a pair's value is the stage ``4>T>P`` over the two triples T ⊃ P, a single's the stage
 ``4>T>P>S`` over the six chains S ⊂ P ⊂ T. Table 7's row P is ``4>T>P>S`` over both T ⊃ P. Where
 a cell pools several chains, each seed contributes the mean over its chains.
@@ -50,14 +51,15 @@ EXPERIMENT = ADAPTIVE
 MEASURES = ["carry_over", "first", "after", "rate", "after_over_constant"]
 
 DISCUSSION = [
-    "The paper's Table 2 calls adaptive learning 'learn from scratch'; the SPEC chains the "
-    "stages, each from the state the last one reached. We follow the SPEC. Table 4 (the first "
+    "The paper's Table 2 calls adaptive learning 'learn from scratch'; its text chains the "
+    "stages, each from the state the last one reached (docs/model.md §12). We chain them. "
+    "Table 4 (the first "
     "stage) starts from scratch either way.",
     "The paper gives no stage length; at paper scale we use 600 cycles, the cycle Table 3 reports.",
     "The input changes at every stage (4 DOF → triple → pair). The ANM's input acts as a time "
-    "code (SPEC §1.4), so the inherited elite's spike trains are recomputed and its output is "
-    "new: the carry-over DTW is as high as a random start's or higher, and a chain gives a "
-    "later stage little head start.",
+    "code (docs/model.md §4), so the inherited elite's spike trains are recomputed and its "
+    "output is new: the carry-over DTW is as high as a random start's or higher, and a chain "
+    "gives a later stage little head start.",
     "The paper fills every cell of Tables 6 and 7, so targets that are not subsets of the "
     "source are learned the same way; the column 'subset' marks them.",
 ]

@@ -8,9 +8,9 @@ branch per other movement B of the same DOF starts from that state, with the inp
 and learns ``scale.cross_cycles`` (1) cycle. The paper reports the DTW after that first cycle.
 
 Beside it we show the carry-over DTW (before any cycle), the new target's best-constant DTW
-(SPEC §1.4) and DTW(A, B), the distance between the two targets: with the input unchanged, the
-transferred elite keeps producing about A's learned output, so the first-cycle DTW mostly
-measures how far B is from A.
+(docs/model.md §9) and DTW(A, B), the distance between the two targets: with the input
+unchanged, the transferred elite keeps producing about A's learned output, so the first-cycle
+DTW mostly measures how far B is from A.
 """
 
 from __future__ import annotations

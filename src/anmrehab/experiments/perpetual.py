@@ -4,8 +4,8 @@ One run per (movement, seed): the input is the seed's random movement [paper, Ta
 "randomly changing movement trajectories"], the target the movement's preset trajectory. The
 run lasts ``scale.perpetual_cycles`` (2,000) cycles and is read at ``scale.report_cycle``
 (600): DTW, improvement rate (Eq. 4, from the first cycle's DTW) and R² of the learned
-trajectory, and the DTW at the end. Beside them: the best-constant DTW of each target (SPEC
-§1.4), the floor a flat line reaches, so that an improvement rate can be read for what it is.
+trajectory, and the DTW at the end. Beside them: the best-constant DTW of each target (docs/model.md
+§9), the floor a flat line reaches, so that an improvement rate can be read for what it is.
 
 These runs also serve Table 8 as its "without TL" side.
 """
@@ -49,7 +49,7 @@ MEASURES = [
 DISCUSSION = [
     "The paper reports one run per movement; we report the median and IQR over seeds. Read "
     "the paper's value against our IQR: one run can land anywhere in it.",
-    "Raw DTWs are not comparable: our arm (MuJoCo, adult proportions, SPEC §2) and units "
+    "Raw DTWs are not comparable: our arm (MuJoCo, adult proportions, docs/model.md §11) and units "
     "(metres) are not the paper's V-REP arm, whose units the paper does not state. Improvement "
     "rates, R² and the ratio to the best constant are comparable.",
     "Our input is one random movement per seed [paper: 'randomly changing movement "
@@ -64,7 +64,7 @@ DISCUSSION = [
     "R² averaged over the x, y and z axes (scikit-learn's default for (N, 3) arrays) is "
     "dominated by such an axis: see 'R² per axis' for shrug + swing and swing, whose still axis "
     "moves a little here. An axis that is exactly still scores 0 by scikit-learn's convention. "
-    "The SPEC's R² over the flattened values has no such effect.",
+    "The R² over the flattened values (docs/model.md §9) has no such effect.",
 ]
 
 
@@ -74,8 +74,8 @@ def r2_per_axis(target, pred) -> float:
 
     An axis that does not move (its variance below 1e-12 of the largest axis's: round-off)
     scores 1 if matched exactly and 0 otherwise, as scikit-learn scores a constant axis. Shown
-    beside the SPEC's R² over the flattened values because an axis that barely moves makes this
-    one very negative, as in the paper's Table 3.
+    beside the R² over the flattened values (docs/model.md §9) because an axis that barely moves
+    makes this one very negative, as in the paper's Table 3.
     """
     t, p = np.asarray(target, float), np.asarray(pred, float)
     ss_res = ((t - p) ** 2).sum(axis=0)
@@ -182,9 +182,9 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
             "DTW units differ: ours are metres (fingertip x, y, z summed over the three "
             "per-axis DTWs, Eq. 3); the paper's V-REP units are not stated. Compare rates, R² "
             "and the ratio to the best constant, not raw DTWs.",
-            "R²: over the flattened (x, y, z) values (SPEC §3). 'R² per axis': the mean of the "
-            "three axes' R², what scikit-learn's r2_score gives for (N, 3) arrays; an axis that "
-            "barely moves makes it very negative.",
+            "R²: over the flattened (x, y, z) values (docs/model.md §9). 'R² per axis': the mean "
+            "of the three axes' R², what scikit-learn's r2_score gives for (N, 3) arrays; an axis "
+            "that barely moves makes it very negative.",
         ],
         findings=_findings(summ),
     )

@@ -9,7 +9,7 @@ the Table 3 run of the 4-DOF movement, so it is that run's first cycles, bit for
 
 "Without TL" is the Table 3 run of the target (same input, from scratch); the paper's own
 "without TL" columns equal its Table 3 values. Beside the paper's columns (DTW at cycles 1 and
-800 and the rates between them) we show what a transfer is worth (SPEC §1.4):
+800 and the rates between them) we show what a transfer is worth (docs/model.md §8):
 
 - the carry-over DTW (the transferred elite on the target before any cycle) and the
   best-constant DTW of the target;

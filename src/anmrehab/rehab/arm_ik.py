@@ -1,9 +1,9 @@
-"""Driving our arm with human data: from the Kinect frame to joint angles (SPEC §2).
+"""Driving our arm with human data: from the Kinect frame to joint angles (docs/model.md §11).
 
 **Into the arm's frame.** A hand trajectory from the TRSP data is in Kinect camera space (x the
-person's right, y up, z depth; relative to the trial's SpineBase after preprocessing). SPEC §2:
-express the hand relative to the moving arm's shoulder joint, rotate it into the arm's frame,
-and scale it by the ratio of the two arms' lengths:
+person's right, y up, z depth; relative to the trial's SpineBase after preprocessing).
+docs/model.md §11: express the hand relative to the moving arm's shoulder joint, rotate it
+into the arm's frame, and scale it by the ratio of the two arms' lengths:
 
     p_arm = S_robot + s · M · R · (hand − shoulder)
 
@@ -26,9 +26,9 @@ and scale it by the ratio of the two arms' lengths:
 :class:`BodyFrame` does this and its exact inverse.
 
 **Inverse kinematics** (:func:`solve_ik`) [default]: each point is solved for motors 1–4 and
-the elbow (joint 5; SPEC §2: following a human reach needs it), with the wrist and fingers at
-rest, by bounded least squares within the joint limits (:func:`scipy.optimize.least_squares`,
-``trf``, tolerances 1e-15),
+the elbow (joint 5; following a human reach needs it, docs/model.md §11), with the wrist and
+fingers at rest, by bounded least squares within the joint limits
+(:func:`scipy.optimize.least_squares`, ``trf``, tolerances 1e-15),
 
     q_j = argmin_{lo ≤ q ≤ hi} ‖fingertip(q) − p_j‖²,
 
@@ -70,7 +70,7 @@ __all__ = [
     "solve_ik",
 ]
 
-#: The joints inverse kinematics moves: motors 1–4 and the elbow (SPEC §2).
+#: The joints inverse kinematics moves: motors 1–4 and the elbow (docs/model.md §11).
 IK_JOINTS: tuple[str, ...] = joints.JOINT_NAMES[:5]
 _N_IK = len(IK_JOINTS)
 #: Our arm's shoulder (the swing hinge) at rest, m, in the arm's frame.

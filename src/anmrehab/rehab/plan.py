@@ -1,4 +1,4 @@
-"""A progressive rehabilitation plan for one patient (paper §4.2.2–4.2.3; SPEC §2, §4).
+"""A progressive rehabilitation plan for one patient (paper §4.2.2–4.2.3; docs/model.md §11–§12).
 
 1. **Match** (Table 20): the patient's movement (the central trajectory of their normal trial(s)
    of that movement and arm) is compared with every healthy participant's LnFwr compensatory

@@ -1,4 +1,4 @@
-"""Progressive rehabilitation learning (paper §4.2.3, Figs. 14–15, Tables 22–25; SPEC §4).
+"""Progressive rehabilitation learning (paper §4.2.3, Figs. 14–15, Tables 22–25; docs/model.md §12).
 
 Between a compensatory trajectory ``C`` and a normal one ``H`` (both N points, index-aligned)
 lie ``K`` intermediate trajectories, by linear interpolation point by point [paper]:
@@ -9,11 +9,11 @@ and the last stage's target is ``H`` itself (w = 1). The paper uses K = 2 (path1
 it learns three stages; K is a parameter, and K = 0 is single-stage (adaptive) learning.
 
 The stages are learned in sequence on **one** ANM: each stage starts from the state the
-previous one ended in, through :meth:`anmrehab.anm.ANM.set_task` (SPEC §1.4 "Switching task":
+previous one ended in, through :meth:`anmrehab.anm.ANM.set_task` (docs/model.md §8:
 re-encode the input, re-evaluate the elite, the cycle counter carries on). The **carry-over
 DTW**, the transferred elite's DTW on the new stage before any cycle, is recorded at every
 stage start. The first stage's input is ``C``; what later stages see as input is
-``stage_input`` [SPEC §4]:
+``stage_input`` (docs/model.md §12):
 
 - ``"previous_output"`` (the paper's, default): the trajectory the previous stage learned.
   Because the ANM's input is a time code, a new input re-simulates every neuron and the
@@ -54,7 +54,7 @@ __all__ = [
     "stage_weights",
 ]
 
-#: What later stages take as input [SPEC §4]; the first is the paper's (§4.2.3).
+#: What later stages take as input (docs/model.md §12); the first is the paper's (§4.2.3).
 STAGE_INPUTS = ("previous_output", "compensatory", "previous_target")
 
 
@@ -188,7 +188,7 @@ class StageResult:
     cycles: int  # cycles this stage ran
     carry_over: float | None  # DTW of the transferred elite before any cycle (None: scratch)
     history: np.ndarray  # best DTW after each of the stage's cycles
-    best_constant: float  # DTW of the best flat line on the target (SPEC §1.4)
+    best_constant: float  # DTW of the best flat line on the target (docs/model.md §9)
     stopped: str  # "budget", "no_improvement" or "max_cycles"
     wall_time_s: float
 

@@ -67,7 +67,7 @@ class Panel:
     bands: list[Band]
     hlines: list[tuple[float, str]] = field(default_factory=list)  # (y, label)
     vlines: list[tuple[float, str]] = field(default_factory=list)  # (x, label)
-    muted: bool = False  # grey background (e.g. a cell outside the SPEC's chains)
+    muted: bool = False  # grey background (e.g. a cell outside the adaptive chains)
 
 
 @dataclass

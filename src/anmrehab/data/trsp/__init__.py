@@ -1,6 +1,6 @@
 """The Toronto Rehab Stroke Pose (TRSP) dataset: names, loader, synthetic stand-in, preprocessing.
 
-See docs/trsp.md and SPEC §5.
+See docs/trsp.md and docs/model.md §13.
 """
 
 from anmrehab.data.trsp.constants import (

@@ -1,4 +1,4 @@
-"""Fixed facts about the Toronto Rehab Stroke Pose (TRSP) dataset (SPEC §5).
+"""Fixed facts about the Toronto Rehab Stroke Pose (TRSP) dataset (docs/model.md §13).
 
 Kept in one place so that the loader, the synthetic generator and the preprocessing agree.
 """
@@ -25,7 +25,8 @@ class TRSPWarning(UserWarning):
     """Something in a TRSP folder was odd but usable: skipped, trimmed or guessed."""
 
 
-#: Kinect v2 joint order, one row per joint per frame in ``Joint_Positions.csv`` (SPEC §5).
+#: Kinect v2 joint order, one row per joint per frame in ``Joint_Positions.csv``
+#: (docs/model.md §13).
 JOINTS: tuple[str, ...] = (
     "SpineBase",
     "SpineMid",
@@ -56,11 +57,11 @@ JOINTS: tuple[str, ...] = (
 N_JOINTS = len(JOINTS)
 JOINT_INDEX: dict[str, int] = {name: i for i, name in enumerate(JOINTS)}
 
-#: Kinect v2 records at 30 Hz; the files hold no timestamps (SPEC §5).
+#: Kinect v2 records at 30 Hz; the files hold no timestamps (docs/model.md §13).
 FRAME_RATE = 30.0
 DT = 1.0 / FRAME_RATE
 
-#: ``Labels.csv`` codes, one per frame (SPEC §5).
+#: ``Labels.csv`` codes, one per frame (docs/model.md §13).
 LABELS: dict[int, str] = {
     1: "none",
     2: "shoulder elevation",
@@ -76,7 +77,7 @@ MOVEMENTS: tuple[str, ...] = ("Fwr_Bck", "Sd2Sd_Bck")
 COMPENSATIONS: tuple[str, ...] = ("LnFwr", "TrRot", "ShElev")
 SIDES: tuple[str, ...] = ("L", "R")
 
-#: Affected side of each patient (SPEC §5).
+#: Affected side of each patient (docs/model.md §13).
 AFFECTED_SIDE: dict[str, str] = {
     "P01": "R",
     "P02": "L",

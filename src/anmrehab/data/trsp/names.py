@@ -1,4 +1,4 @@
-"""The grammar of TRSP subject and task folder names (SPEC §5).
+"""The grammar of TRSP subject and task folder names (docs/model.md §13).
 
 Subjects::
 

@@ -19,7 +19,7 @@
    moves less than 3 cm, the trial is split into equal parts. Both cases warn
    (:class:`TRSPWarning`).
 3. **Central trajectory** (paper §4.2.1): each repetition is resampled linearly to N = 30
-   points (SPEC §4 Toronto) and the central trajectory is their point-wise mean. A patient's
+   points (docs/model.md §12) and the central trajectory is their point-wise mean. A patient's
    repeated sessions (``_1``, ``_2``) are pooled. Its ``dt`` is the mean repetition duration
    divided by N − 1.
 4. **Bounds** (:func:`coordinate_bounds`): per-axis min/max of the end-point trajectories,

@@ -325,7 +325,7 @@ DISCUSSION = [
     "With TL, the member starts from the representative's elite, whose output is the "
     "representative's learned movement, and the member's input is another compensatory "
     "trajectory, so the spike trains are recomputed: the carry-over DTW shows how much of the "
-    "learned movement survives the new input (the ANM's input is a time code, SPEC §1.4).",
+    "learned movement survives the new input (the ANM's input is a time code, docs/model.md §4).",
 ]
 
 
@@ -340,7 +340,8 @@ def _rep_notes(td, n: int) -> list[str]:
         "per seed, then the median.",
         f"First: the DTW after the first cycle from scratch; after: after {n} cycles. DTWs "
         "are metres summed over x, y, z (Eq. 3); the paper's units differ, so compare rates.",
-        "After / best constant below 1 means the ANM beats the best flat line (SPEC §1.4)." + ex,
+        "After / best constant below 1 means the ANM beats the best flat line "
+        "(docs/model.md §9)." + ex,
     ]
 
 

@@ -132,7 +132,7 @@ def bounds_table(reps: pd.DataFrame, data: TorontoData, n: int) -> Table:
         notes=[
             "Same seeds and generator streams, so each pair differs only in the bounds. The "
             "whole dataset's bounds span both arms, so one movement uses about half of each "
-            "axis's output levels (SPEC §1.3: Δ_max = 24 levels per axis).",
+            "axis's output levels (docs/model.md §5: Δ_max = 24 levels per axis).",
             f"Reproductions use `{data.bounds_scope}` bounds.",
         ],
         findings=[

@@ -115,7 +115,7 @@ def notes(mode: str, n: int, scale: TorontoScale) -> list[str]:
         "stage 1, against path1); after: the final DTW against the normal movement; rate: "
         "(first − after) / first (Eq. 4).",
         "Carry-over DTW at stage j: the previous stage's elite on stage j's task before any "
-        "cycle (SPEC §1.4).",
+        "cycle (docs/model.md §8).",
     ]
     if mode == "fixed":
         out.append(

@@ -6,8 +6,7 @@
   runs those packages' ``__init__`` first.
 - No import inside a function or class, except of an optional extra (:data:`OPTIONAL`),
   whose absence must be a clear error at the point of use rather than at import.
-- ``anm/``, the learner, imports only the standard library, numpy, numba, the two ground
-  helpers and itself (:data:`ANM_ALLOWED`): it knows nothing of arms, data or patients.
+(``tests/anm/test_imports.py`` holds ``anm/`` to its allowlist.)
 """
 
 from __future__ import annotations
@@ -23,8 +22,6 @@ import anmrehab
 PACKAGE = Path(anmrehab.__file__).parent
 #: Optional extras: imported where they are used, so that a missing one is a clear error.
 OPTIONAL = {"distributed", "dask", "cma", "fastdtw"}
-#: Everything ``anm/`` may import, beyond the standard library.
-ANM_ALLOWED = ("numpy", "numba", "anmrehab.errors", "anmrehab.atomic", "anmrehab.anm")
 
 
 def module_name(path: Path, root: Path) -> str:
@@ -150,21 +147,6 @@ def test_no_import_cycle():
 def test_no_function_local_import_but_optional_extras():
     bad = local_imports(PACKAGE)
     assert not bad, "imports inside functions (move them to the top): " + ", ".join(bad)
-
-
-def test_anm_imports_only_its_allowlist():
-    seen = []
-    for name, path in modules(PACKAGE).items():
-        if not name.startswith("anmrehab.anm"):
-            continue
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        for mod, line, _, _ in imports(tree, name, path.name == "__init__.py", top_level=False):
-            seen.append(mod)
-            ok = mod.split(".")[0] in sys.stdlib_module_names or any(
-                mod == a or mod.startswith(a + ".") for a in ANM_ALLOWED
-            )
-            assert ok, f"{path.name}:{line} imports {mod}, outside the learner's allowlist"
-    assert any(m.startswith("numpy") for m in seen) and any(m == "numba" for m in seen)
 
 
 # ----------------------------------------------------------------------------- the checkers

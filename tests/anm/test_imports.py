@@ -1,33 +1,37 @@
-"""The learner knows nothing of arms, datasets or patients (ARCHITECTURE.md)."""
+"""The learner knows nothing of arms, datasets or patients (docs/architecture.md): ``anm/``
+imports only the standard library, numpy, numba, the two ground helpers and itself."""
 
 import ast
-from pathlib import Path
+import sys
 
-import anmrehab.anm
+from tests.test_imports import PACKAGE, imports, modules
 
-FORBIDDEN = (
-    "anmrehab.arm",
-    "anmrehab.data",
-    "anmrehab.rehab",
-    "anmrehab.experiments",
-    "anmrehab.tasks",
-    "anmrehab.metrics",
-    "anmrehab.baselines",
-    "anmrehab.cli",
-)
+#: Everything ``anm/`` may import, beyond the standard library.
+ANM_ALLOWED = ("numpy", "numba", "anmrehab.errors", "anmrehab.atomic", "anmrehab.anm")
 
 
-def test_anm_imports_neither_arm_nor_data():
-    pkg = Path(anmrehab.anm.__file__).parent
+def _allowed(mod: str) -> bool:
+    top = mod.split(".")[0]
+    return top in sys.stdlib_module_names or any(
+        mod == a or mod.startswith(a + ".") for a in ANM_ALLOWED
+    )
+
+
+def test_anm_imports_only_its_allowlist():
     seen = []
-    for f in pkg.glob("*.py"):
-        for node in ast.walk(ast.parse(f.read_text())):
-            names = []
-            if isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.module:
-                names = [node.module]
-            for n in names:
-                seen.append(n)
-                assert not n.startswith(FORBIDDEN), f"{f.name} imports {n}"
-    assert any(n.startswith("numpy") for n in seen)
+    for name, path in modules(PACKAGE).items():
+        if not name.startswith("anmrehab.anm"):
+            continue
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for mod, line, _, _ in imports(tree, name, path.name == "__init__.py", top_level=False):
+            seen.append(mod)
+            assert _allowed(mod), (
+                f"{path.name}:{line} imports {mod}, outside the learner's allowlist"
+            )
+    assert any(m.startswith("numpy") for m in seen) and any(m == "numba" for m in seen)
+
+
+def test_the_allowlist_refuses_the_rest():
+    assert _allowed("numpy.random") and _allowed("anmrehab.anm.genome") and _allowed("json")
+    for mod in ("anmrehab.arm", "anmrehab.metrics", "anmrehab.tasks", "anmrehab", "pandas"):
+        assert not _allowed(mod), mod

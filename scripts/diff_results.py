@@ -16,8 +16,10 @@ what differs:
 - JSON: the keys (dotted paths, list items by index) whose values differ;
 - anything else (PNG): only that the bytes differ.
 
-Files only in NEW are listed at the end. Exit status 0 if every file of OLD is byte-identical
-in NEW, 1 otherwise.
+A differing file whose every difference is a time (a wall-time column, a date, a duration, the
+machine and executor a run folder records) is marked ``times``: two runs of the same code
+differ there. Files only in NEW are listed at the end. Exit status 0 if every file of OLD is
+byte-identical in NEW or differs only in times, 1 otherwise.
 """
 
 from __future__ import annotations
@@ -27,10 +29,17 @@ import csv
 import difflib
 import io
 import json
+import re
 import sys
 from pathlib import Path
 
 SHOW_LINES = 6
+#: What differs between two runs of the same code: wall times, dates, durations, the machine.
+TIME = re.compile(
+    r"wall|elapsed|duration|time_s|run time|started|finished|invocations|machine|Machine:"
+    r"|executor|Runs: \d+ \(",
+    re.IGNORECASE,
+)
 
 
 def _files(root: Path) -> list[Path]:
@@ -164,7 +173,8 @@ def compare(old_root: Path, new_root: Path) -> tuple[list[tuple[str, str, list[s
             what = md_diff(ta, tb)
         else:
             what = text_diff(ta, tb)
-        rows.append((str(rel), "differs", what))
+        times = bool(what) and all(TIME.search(w) for w in what)
+        rows.append((str(rel), "times" if times else "differs", what))
     extra = [str(p) for p in _files(new_root) if not (old_root / p).is_file()]
     return rows, extra
 
@@ -173,11 +183,13 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("old", type=Path, help="the committed results (e.g. results/)")
     ap.add_argument("new", type=Path, help="the regenerated tree")
-    ap.add_argument("--quiet", action="store_true", help="do not list the identical files")
+    ap.add_argument(
+        "--quiet", action="store_true", help="list only the files that differ in more than times"
+    )
     args = ap.parse_args(argv)
     rows, extra = compare(args.old, args.new)
     for rel, status, what in rows:
-        if status == "same" and args.quiet:
+        if status in ("same", "times") and args.quiet:
             continue
         print(f"{status:8s} {rel}")
         shown = what if len(what) <= SHOW_LINES else [*what[:SHOW_LINES], f"… {len(what)} in all"]
@@ -186,8 +198,12 @@ def main(argv=None) -> int:
     for rel in extra:
         print(f"new      {rel}")
     n_same = sum(s == "same" for _, s, _ in rows)
-    print(f"{n_same}/{len(rows)} files byte-identical; {len(extra)} only in {args.new}")
-    return 0 if n_same == len(rows) else 1
+    n_times = sum(s == "times" for _, s, _ in rows)
+    print(
+        f"{n_same}/{len(rows)} files byte-identical, {n_times} differ only in times, "
+        f"{len(rows) - n_same - n_times} otherwise; {len(extra)} only in {args.new}"
+    )
+    return 0 if n_same + n_times == len(rows) else 1
 
 
 if __name__ == "__main__":

@@ -41,4 +41,13 @@ def hypothesis_profile(env) -> str:
     return "ci" if env.get("CI", "").lower() not in ("", "0", "false") else "dev"
 
 
-settings.load_profile(hypothesis_profile(os.environ))
+PROFILE = hypothesis_profile(os.environ)
+settings.load_profile(PROFILE)
+
+
+def pytest_report_header(config):
+    """Say which hypothesis profile and numba cache the run uses."""
+    return [
+        f"hypothesis profile: {PROFILE}",
+        f"numba cache: {os.environ['NUMBA_CACHE_DIR']}",
+    ]

@@ -43,7 +43,7 @@ import math
 import os
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from functools import lru_cache
+from functools import cache, lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -193,7 +193,7 @@ def run_rng(suite: str, learner: str, key: str, seed: int) -> np.random.Generato
 
 
 # ----------------------------------------------------------------------------- one run
-@lru_cache(maxsize=None)
+@cache
 def resolved(setting: str) -> str:
     """The setting with every option spelled out (the ANM's full parameters), so that a cached
     run is never reused after a default changed."""

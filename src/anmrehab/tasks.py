@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from anmrehab.anm.task import EQ1, EQ2, Sigmoid
+from anmrehab.arm import joints, kinematics
 from anmrehab.data.trajectory import Trajectory, validate_points
 from anmrehab.errors import OptionError, ShapeError
 from anmrehab.metrics import best_constant_dtw, dtw3
@@ -60,7 +61,7 @@ class _TargetMixin:
         return {"points": int(bad.any(axis=1).sum()), "lo": lo.tolist(), "hi": hi.tolist()}
 
     def best_constant_dtw(self) -> float:
-        """DTW of the per-axis median of the target (SPEC §1.4): the flat line to beat."""
+        """DTW of the per-axis median of the target (docs/model.md §9): the flat line to beat."""
         return best_constant_dtw(self.target)
 
 
@@ -114,8 +115,6 @@ class ArmTask(_TargetMixin):
     n_groups: int = field(default=4, init=False)
 
     def __post_init__(self):
-        from anmrehab.arm import joints, kinematics
-
         self.input = _points(self.input, f"{self.name} input")
         self.target = _points(self.target, f"{self.name} target")
         self.input_points = self.input

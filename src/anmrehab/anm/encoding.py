@@ -1,12 +1,12 @@
-"""Input encoding (SPEC §1.3); the output decoding lives in :mod:`anmrehab.anm.decoding`.
+"""Input encoding (docs/model.md §4); the output decoding (§5; the paper's Eq. 1 and Eq. 2)
+lives in :mod:`anmrehab.anm.decoding`.
 
 **Streaming input.** Each axis of the input trajectory is normalised to [0, 1] with fixed
 bounds and quantised into ``levels`` levels, which gives ``3 · levels`` input lines
 (line = axis · levels + level). Point k is presented at step ``k · Δ_in``: its three lines are
 active at that step.
 
-The decoding of spike trains into output sequences (Eq. 1, Eq. 2) is in
-:mod:`anmrehab.anm.decoding`, re-exported here.
+The decoding's names are re-exported here.
 """
 
 from __future__ import annotations

@@ -25,6 +25,7 @@ from functools import lru_cache
 
 import numpy as np
 from numba import njit, prange
+from scipy.optimize import minimize
 
 from anmrehab.arm.joints import (
     AXES,
@@ -37,6 +38,7 @@ from anmrehab.arm.joints import (
     REST_DEG,
     TIP_OFFSET,
 )
+from anmrehab.data.trajectory import Trajectory
 from anmrehab.errors import OptionError, ShapeError
 
 __all__ = [
@@ -245,8 +247,6 @@ class KinematicsResult:
 
     def trajectory(self, dt: float = 0.3, name: str = ""):
         """The fingertip path as a :class:`~anmrehab.data.trajectory.Trajectory`."""
-        from anmrehab.data.trajectory import Trajectory
-
         return Trajectory(self.points, dt, name)
 
 
@@ -297,8 +297,6 @@ WORKSPACE_STARTS = 2
 
 @lru_cache(maxsize=1)
 def _workspace_bounds() -> tuple[np.ndarray, np.ndarray]:
-    from scipy.optimize import minimize
-
     axes = [np.linspace(lo, hi, WORKSPACE_GRID) for lo, hi in MOTOR_RANGES]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, N_MOTORS)
     pts = fingertip_batch(motors_to_joints(grid))
@@ -333,6 +331,6 @@ def workspace_bounds() -> tuple[np.ndarray, np.ndarray]:
     Joints 5-7 rest. Computed once per process: a 25⁴ grid over :data:`MOTOR_RANGES`, each of
     the six extremes then polished by bounded local optimisation from its 2 best nodes. The
     box is exact, not padded (its front face, x = 0.729 m, is the shoulder-to-fingertip
-    distance). The ANM learner normalises Artificial World inputs with it (SPEC §1.3).
+    distance). The ANM learner normalises Artificial World inputs with it (docs/model.md §4).
     """
     return _workspace_bounds()

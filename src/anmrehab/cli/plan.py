@@ -6,9 +6,14 @@ import time
 
 import click
 import numpy as np
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
 
 from anmrehab.cli.app import cli
 from anmrehab.cli.trsp import _trsp_movement, _trsp_side, _trsp_write_guard
+from anmrehab.errors import OptionError
+from anmrehab.experiments.toronto import banner, get_scale, load_or_synthesize
 from anmrehab.rehab.limits import (
     AXES,
     LimitsError,
@@ -16,6 +21,8 @@ from anmrehab.rehab.limits import (
     load_limits,
     parse_quantity,
 )
+from anmrehab.rehab.plan import check_learner, make_plan, prepare_plan
+from anmrehab.rehab.plan_output import EXIT_REFUSED, stage_rows, write_plan
 
 _STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]  # rehab.progressive
 
@@ -56,10 +63,6 @@ def _limits(path, rom, max_speed, max_acceleration, workspace):
 def _toronto_dataset(trsp: str | None, console):
     """The TRSP dataset at ``trsp``, or the synthetic stand-in (seed 0, full profile) made in a
     temporary folder; and its provenance."""
-    from rich.markup import escape
-
-    from anmrehab.experiments.toronto import banner, load_or_synthesize
-
     if trsp is None:
         console.print(
             "no --trsp: generating the synthetic stand-in (seed 0, profile full) in a temporary "
@@ -202,14 +205,6 @@ def plan_command(
     refused (the rest of the plan is written, and plan.md says which, where and by how much);
     2 on bad input.
     """
-    from rich.console import Console
-    from rich.table import Table
-
-    from anmrehab.errors import OptionError
-    from anmrehab.experiments.toronto import get_scale
-    from anmrehab.rehab.plan import check_learner, make_plan, prepare_plan
-    from anmrehab.rehab.plan_output import EXIT_REFUSED, stage_rows, write_plan
-
     if k < 1:
         raise OptionError(
             f"--stages {k}: give K ≥ 1 intermediate trajectories (the paper uses 2); with none "

@@ -1,7 +1,8 @@
 """Adaptive learning, Tables 4–7 (§4.1.2): from higher- to lower-DOF movements, 4 → 3 → 2 → 1.
 
 A stage's input is the higher-DOF movement and its target a lower-DOF one; each stage starts
-from the state the previous stage reached (SPEC §4), learning ``scale.adaptive_cycles`` cycles.
+from the state the previous stage reached (docs/model.md §12), learning ``scale.adaptive_cycles``
+cycles.
 One run per (triple T, seed) holds the tree of stages below T:
 
 - ``4>T``: from scratch, input the 4-DOF movement, target T (Table 4; Table 5's triples);
@@ -12,7 +13,7 @@ One run per (triple T, seed) holds the tree of stages below T:
 
 (Stage labels are these paths, with the movements' names and ``4`` the 4-DOF movement.)
 
-Table 5 ("from four to three, then to two, and finally to one") follows the SPEC's chains of
+Table 5 ("from four to three, then to two, and finally to one") follows the chains of
 subsets: a pair's value is the stage ``4>T>P`` over the two triples T ⊃ P, a single's the stage
 ``4>T>P>S`` over the six chains S ⊂ P ⊂ T. Table 7's row P is ``4>T>P>S`` over both T ⊃ P. Where
 a cell pools several chains, each seed contributes the mean over its chains.
@@ -27,45 +28,49 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.experiments import world
+from anmrehab.experiments.adaptive_figures import (
+    ADAPTIVE,
+    chain_curves,
+    first_stage_curves,
+    grid_figure,
+)
 from anmrehab.experiments.common import (
     ExperimentResult,
-    band,
-    history,
     paper_frame,
     rate,
     record_of,
     summarise,
 )
-from anmrehab.experiments.runs import RunSpec, Stage
-from anmrehab.experiments.scales import Scale
-from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel
+from anmrehab.experiments.framework.spec import RunSpec, Stage
+from anmrehab.experiments.scales import WorldScale
 from anmrehab.report.tables import Column, Table
 
 __all__ = ["EXPERIMENT", "specs", "tables"]
 
-EXPERIMENT = "adaptive"
+EXPERIMENT = ADAPTIVE
 MEASURES = ["carry_over", "first", "after", "rate", "after_over_constant"]
 
 DISCUSSION = [
-    "The paper's Table 2 calls adaptive learning 'learn from scratch'; the SPEC chains the "
-    "stages, each from the state the last one reached. We follow the SPEC. Table 4 (the first "
+    "The paper's Table 2 calls adaptive learning 'learn from scratch'; its text chains the "
+    "stages, each from the state the last one reached (docs/model.md §12). We chain them. "
+    "Table 4 (the first "
     "stage) starts from scratch either way.",
     "The paper gives no stage length; at paper scale we use 600 cycles, the cycle Table 3 reports.",
     "The input changes at every stage (4 DOF → triple → pair). The ANM's input acts as a time "
-    "code (SPEC §1.4), so the inherited elite's spike trains are recomputed and its output is "
-    "new: the carry-over DTW is as high as a random start's or higher, and a chain gives a "
-    "later stage little head start.",
+    "code (docs/model.md §4), so the inherited elite's spike trains are recomputed and its "
+    "output is new: the carry-over DTW is as high as a random start's or higher, and a chain "
+    "gives a later stage little head start.",
     "The paper fills every cell of Tables 6 and 7, so targets that are not subsets of the "
     "source are learned the same way; the column 'subset' marks them.",
 ]
 
 
-def _sets(scale: Scale):
+def _sets(scale: WorldScale):
     allowed = scale.allowed()
     return (world.by_dof(3, allowed), world.by_dof(2, allowed), world.by_dof(1, allowed))
 
 
-def stages_for(triple: str, scale: Scale) -> tuple[Stage, ...]:
+def stages_for(triple: str, scale: WorldScale) -> tuple[Stage, ...]:
     """The tree of stages below ``triple`` (see the module docstring)."""
     _, pairs, singles = _sets(scale)
     c = scale.adaptive_cycles
@@ -83,13 +88,13 @@ def stages_for(triple: str, scale: Scale) -> tuple[Stage, ...]:
     return tuple(stages)
 
 
-def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+def specs(scale: WorldScale, seeds: list[int]) -> list[RunSpec]:
     triples, _, _ = _sets(scale)
     params = scale.params()
     return [RunSpec(EXPERIMENT, t, s, stages_for(t, scale), params) for t in triples for s in seeds]
 
 
-def _stage_rows(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+def _stage_rows(records: dict, scale: WorldScale, seeds: list[int]) -> pd.DataFrame:
     """Every stage of every run, one row each: triple, path, from, to, seed and measures."""
     triples, _, _ = _sets(scale)
     rows = []
@@ -172,6 +177,16 @@ def _cols(with_first_paper: bool = False) -> list[Column]:
     return cols
 
 
+def _table(no: str, title: str, summ, per, *, note: str, first=False, subset=False) -> Table:
+    """Table ``no`` of the adaptive experiment, its rows from → to."""
+    cols = _cols(first)
+    if subset:
+        cols.append(Column("subset of the source", "subset", spread=False, fmt=""))
+    notes = [*(COMMON_NOTES[:1] if first else COMMON_NOTES), note]
+    keys, heads = ["from_label", "to_label"], ["from", "to"]
+    return Table(f"table{no}", title, keys, heads, summ, per, cols, (no,), notes=notes)
+
+
 COMMON_NOTES = [
     "Ours: median [q25–q75] across seeds; the paper: its single run. DTW units differ (ours: "
     "metres); compare rates and ratios to the best constant.",
@@ -180,7 +195,7 @@ COMMON_NOTES = [
 ]
 
 
-def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResult:
     triples, pairs, singles = _sets(scale)
     rows = _stage_rows(records, scale, seeds)
     c = scale.adaptive_cycles
@@ -207,83 +222,37 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
     t7_parts = [p for p in t7_parts if not p.empty]
     t7 = _finish(pd.concat(t7_parts) if t7_parts else d3, "7", singles, pairs, True)
 
-    keys, heads = ["from_label", "to_label"], ["from", "to"]
     out = [
-        Table(
-            "table4",
-            f"Table 4: adaptive learning from four to three DOF ({c} cycles per "
-            "stage, from scratch)",
-            keys,
-            heads,
-            t4,
-            d1,
-            _cols(True),
-            ("4",),
-            notes=[
-                *COMMON_NOTES[:1],
-                "The first stage starts from scratch, so there is no carry-over.",
-            ],
-        ),
-        Table(
-            "table5",
-            "Table 5: from four to three DOF, then to two, finally to one (chains of subsets)",
-            keys,
-            heads,
-            t5,
-            pd.concat(t5_parts) if t5_parts else d1,
-            _cols(),
-            ("5",),
-            notes=[
-                *COMMON_NOTES,
-                "Triples: the first stage; pairs: the second stage over the two triples "
-                "that contain the pair; singles: the third stage over the six chains "
-                "S ⊂ P ⊂ T. Each seed contributes the mean over its chains.",
-            ],
-        ),
-        Table(
-            "table6",
-            "Table 6: from three DOF to two and to one (each cell one stage from "
-            "the triple's state)",
-            keys,
-            heads,
-            t6,
-            d2,
-            [*_cols(), Column("subset of the source", "subset", spread=False, fmt="")],
-            ("6",),
-            notes=[
-                *COMMON_NOTES,
-                "The paper fills every cell, so targets that are not subsets of the source "
-                "are learned too (column 'subset').",
-            ],
-        ),
-        Table(
-            "table7",
-            "Table 7: from two DOF to one (the third stage of the chains 4 → T → P → S)",
-            keys,
-            heads,
-            t7,
-            d3,
-            [*_cols(), Column("subset of the source", "subset", spread=False, fmt="")],
-            ("7",),
-            notes=[
-                *COMMON_NOTES,
-                "Row P pools the chains through the two triples that contain P (mean per seed).",
-            ],
-        ),
-    ]
+        _table("4", f"Table 4: adaptive learning from four to three DOF ({c} cycles per stage, "
+               "from scratch)", t4, d1, first=True,
+               note="The first stage starts from scratch, so there is no carry-over."),
+        _table("5", "Table 5: from four to three DOF, then to two, finally to one (chains of "
+               "subsets)", t5, pd.concat(t5_parts) if t5_parts else d1,
+               note="Triples: the first stage; pairs: the second stage over the two triples "
+               "that contain the pair; singles: the third stage over the six chains "
+               "S ⊂ P ⊂ T. Each seed contributes the mean over its chains."),
+        _table("6", "Table 6: from three DOF to two and to one (each cell one stage from the "
+               "triple's state)", t6, d2, subset=True,
+               note="The paper fills every cell, so targets that are not subsets of the source "
+               "are learned too (column 'subset')."),
+        _table("7", "Table 7: from two DOF to one (the third stage of the chains 4 → T → P → S)",
+               t7, d3, subset=True,
+               note="Row P pools the chains through the two triples that contain P (mean per "
+               "seed)."),
+    ]  # fmt: skip
     for t in out:
         t.findings = _findings(t)
     figures = [
-        _first_stage_curves(records, seeds, triples, c),
-        _chain_curves(records, seeds, triples, pairs, singles, c),
-        _grid_figure(
+        first_stage_curves(records, seeds, triples, c),
+        chain_curves(records, seeds, triples, pairs, singles, c),
+        grid_figure(
             "table6_grid",
             "Table 6: DTW after the stage, from three DOF",
             t6,
             triples,
             pairs + singles,
         ),
-        _grid_figure(
+        grid_figure(
             "table7_grid", "Table 7: DTW after the stage, from two DOF", t7, pairs, singles
         ),
     ]
@@ -323,106 +292,3 @@ def _findings(t: Table) -> list[str]:
             f"{(s['carry_over'] / s['best_constant']).median():.2f}."
         )
     return out
-
-
-def _first_stage_curves(records, seeds, triples, c) -> CurveFigure:
-    panels = []
-    for t in triples:
-        hs = []
-        bc = None
-        for s in seeds:
-            rec = record_of(records, EXPERIMENT, t, s)
-            if rec is not None:
-                hs.append(history(rec["stages"][0]))
-                bc = rec["stages"][0]["best_constant"]
-        if hs:
-            panels.append(
-                Panel(
-                    f"4 DOF → {world.label(t)}",
-                    [band(hs, "best DTW")],
-                    hlines=[(bc, "best-constant DTW")],
-                )
-            )
-    return CurveFigure(
-        "table4_curves",
-        f"Table 4: first adaptive stage, 4 → 3 DOF ({c} cycles, median and IQR)",
-        panels,
-        ncols=4,
-        caption="Learning curves of the first stage (from scratch).",
-        ylabel="best DTW (m)",
-    )
-
-
-def _chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
-    """Table 5: the whole chain to each target, stages end to end (the jumps are switches)."""
-    panels = []
-    for target in triples + pairs + singles:
-        chains = []
-        bc = None
-        for t in triples:
-            for s in seeds:
-                rec = record_of(records, EXPERIMENT, t, s)
-                if rec is None:
-                    continue
-                by = {st["label"]: st for st in rec["stages"]}
-                if target == t:
-                    paths = [[f"{world.ALL4}>{t}"]]
-                elif world.dof(target) == 2 and world.is_subset(target, t):
-                    paths = [[f"{world.ALL4}>{t}", f"{world.ALL4}>{t}>{target}"]]
-                elif world.dof(target) == 1:
-                    a4 = world.ALL4
-                    paths = [
-                        [f"{a4}>{t}", f"{a4}>{t}>{p}", f"{a4}>{t}>{p}>{target}"]
-                        for p in pairs
-                        if world.is_subset(p, t) and world.is_subset(target, p)
-                    ]
-                else:
-                    paths = []
-                for path in paths:
-                    if all(lab in by for lab in path):
-                        chains.append(np.concatenate([history(by[lab]) for lab in path]))
-                        bc = by[path[-1]]["best_constant"]
-        if chains:
-            depth = len(chains[0]) // c
-            panels.append(
-                Panel(
-                    f"→ {world.label(target)}",
-                    [band(chains, "best DTW")],
-                    hlines=[(bc, "best-constant DTW of the target")],
-                    vlines=[(k * c, "stage switch") for k in range(1, depth)],
-                )
-            )
-    return CurveFigure(
-        "table5_chains",
-        f"Table 5: chains from the 4-DOF movement, stages end "
-        f"to end ({c} cycles each; median and IQR over seeds and chains)",
-        panels,
-        ncols=5,
-        caption="Each panel is the chain that ends in its "
-        "movement; the jump after each switch is the carry-over.",
-        ylabel="best DTW (m)",
-    )
-
-
-def _grid_figure(
-    fid: str, title: str, summ: pd.DataFrame, rows: list[str], cols: list[str]
-) -> HeatmapFigure:
-    """Ours (median after-DTW) beside the paper's, rows from, columns to."""
-
-    def grid(col):
-        g = np.full((len(rows), len(cols)), np.nan)
-        if col in summ:
-            for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):
-                if f in rows and t in cols:
-                    g[rows.index(f), cols.index(t)] = v
-        return g
-
-    r = [world.label(x) for x in rows]
-    k = [world.label(x) for x in cols]
-    return HeatmapFigure(
-        fid,
-        title,
-        [Grid("ours (median)", r, k, grid("after")), Grid("paper", r, k, grid("paper_after"))],
-        colorbar="DTW (own units)",
-        caption="Rows: the stage's input (the movement learned before); columns: its target.",
-    )

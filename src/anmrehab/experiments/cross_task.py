@@ -8,28 +8,28 @@ branch per other movement B of the same DOF starts from that state, with the inp
 and learns ``scale.cross_cycles`` (1) cycle. The paper reports the DTW after that first cycle.
 
 Beside it we show the carry-over DTW (before any cycle), the new target's best-constant DTW
-(SPEC §1.4) and DTW(A, B), the distance between the two targets: with the input unchanged, the
-transferred elite keeps producing about A's learned output, so the first-cycle DTW mostly
-measures how far B is from A.
+(docs/model.md §9) and DTW(A, B), the distance between the two targets: with the input
+unchanged, the transferred elite keeps producing about A's learned output, so the first-cycle
+DTW mostly measures how far B is from A.
 """
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
 from anmrehab.experiments import world
 from anmrehab.experiments.common import (
     ExperimentResult,
-    band,
-    history,
+    first_stage_panel,
     paper_frame,
     record_of,
     summarise,
 )
-from anmrehab.experiments.runs import RunSpec, Stage
-from anmrehab.experiments.scales import Scale
+from anmrehab.experiments.framework.spec import RunSpec, Stage
+from anmrehab.experiments.scales import WorldScale
 from anmrehab.metrics import dtw
-from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel, ScatterFigure
+from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, ScatterFigure
 from anmrehab.report.figures import ScatterSeries as Series
 from anmrehab.report.tables import Column, Table
 
@@ -49,12 +49,12 @@ DISCUSSION = [
 ]
 
 
-def _groups(scale: Scale) -> dict[int, list[str]]:
+def _groups(scale: WorldScale) -> dict[int, list[str]]:
     allowed = scale.allowed()
     return {k: world.by_dof(k, allowed) for k in TABLES}
 
 
-def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+def specs(scale: WorldScale, seeds: list[int]) -> list[RunSpec]:
     params = scale.params()
     out = []
     for group in _groups(scale).values():
@@ -68,7 +68,7 @@ def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
     return out
 
 
-def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+def per_seed(records: dict, scale: WorldScale, seeds: list[int]) -> pd.DataFrame:
     rows = []
     for k, group in _groups(scale).items():
         for a in group:
@@ -94,7 +94,7 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResult:
     ps_all = per_seed(records, scale, seeds)
     groups = _groups(scale)
     out, heat, scatter = [], [], []
@@ -193,8 +193,6 @@ def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
 
 
 def _grid(summ: pd.DataFrame, names: list[str], col: str):
-    import numpy as np
-
     g = np.full((len(names), len(names)), np.nan)
     idx = {n: i for i, n in enumerate(names)}
     for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):
@@ -226,23 +224,12 @@ def _findings(t: Table) -> list[str]:
 
 
 def _source_curves(records, scale, seeds, groups) -> CurveFigure:
-    panels = []
-    for _, names in groups.items():
-        for a in names:
-            hs, bc = [], None
-            for s in seeds:
-                rec = record_of(records, EXPERIMENT, a, s)
-                if rec is not None:
-                    hs.append(history(rec["stages"][0]))
-                    bc = rec["stages"][0]["best_constant"]
-            if hs:
-                panels.append(
-                    Panel(
-                        world.label(a),
-                        [band(hs, "best DTW (source)")],
-                        hlines=[(bc, "best-constant DTW")],
-                    )
-                )
+    panels = [
+        first_stage_panel(records, EXPERIMENT, a, seeds, world.label(a), "best DTW (source)")
+        for names in groups.values()
+        for a in names
+    ]
+    panels = [p for p in panels if p is not None]
     return CurveFigure(
         "table9_11_sources",
         "Tables 9–11: learning the source movements "

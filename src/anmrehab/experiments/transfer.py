@@ -9,7 +9,7 @@ the Table 3 run of the 4-DOF movement, so it is that run's first cycles, bit for
 
 "Without TL" is the Table 3 run of the target (same input, from scratch); the paper's own
 "without TL" columns equal its Table 3 values. Beside the paper's columns (DTW at cycles 1 and
-800 and the rates between them) we show what a transfer is worth (SPEC §1.4):
+800 and the rates between them) we show what a transfer is worth (docs/model.md §8):
 
 - the carry-over DTW (the transferred elite on the target before any cycle) and the
   best-constant DTW of the target;
@@ -24,6 +24,7 @@ import pandas as pd
 
 from anmrehab.experiments import perpetual, world
 from anmrehab.experiments.common import (
+    TRANSFER_MEASURES,
     ExperimentResult,
     band,
     history,
@@ -32,8 +33,8 @@ from anmrehab.experiments.common import (
     summarise,
     transfer_columns,
 )
-from anmrehab.experiments.runs import RunSpec, Stage
-from anmrehab.experiments.scales import Scale
+from anmrehab.experiments.framework.spec import RunSpec, Stage
+from anmrehab.experiments.scales import WorldScale
 from anmrehab.metrics import dtw
 from anmrehab.report.figures import BarFigure, BarSeries, CurveFigure, Panel
 from anmrehab.report.tables import Column, Table
@@ -42,18 +43,7 @@ __all__ = ["EXPERIMENT", "SOURCE", "specs", "tables"]
 
 EXPERIMENT = "transfer"
 SOURCE = world.ALL4
-MEASURES = [
-    "without_1",
-    "carry_over",
-    "with_1",
-    "rate_1",
-    "without_n",
-    "with_n",
-    "rate_n",
-    "scratch_total",
-    "rate_total",
-    "with_n_over_constant",
-]
+MEASURES = TRANSFER_MEASURES
 
 DISCUSSION = [
     "The paper's 'without TL' columns are its Table 3 runs: its 'without TL at cycle 800' "
@@ -69,11 +59,11 @@ DISCUSSION = [
 ]
 
 
-def targets(scale: Scale) -> list[str]:
+def targets(scale: WorldScale) -> list[str]:
     return [c for c in perpetual.targets(scale) if c != SOURCE]
 
 
-def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
+def specs(scale: WorldScale, seeds: list[int]) -> list[RunSpec]:
     params = scale.params()
     stages = [Stage(world.RANDOM, SOURCE, scale.transfer_source_cycles, label=SOURCE)]
     stages += [
@@ -92,7 +82,7 @@ def specs(scale: Scale, seeds: list[int]) -> list[RunSpec]:
     ]
 
 
-def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
+def per_seed(records: dict, scale: WorldScale, seeds: list[int]) -> pd.DataFrame:
     n, total = scale.transfer_cycles, scale.transfer_source_cycles + scale.transfer_cycles
     rows = []
     for s in seeds:
@@ -118,7 +108,7 @@ def per_seed(records: dict, scale: Scale, seeds: list[int]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def tables(records: dict, scale: Scale, seeds: list[int]) -> ExperimentResult:
+def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResult:
     n, src_n = scale.transfer_cycles, scale.transfer_source_cycles
     total = src_n + n
     ps = per_seed(records, scale, seeds)
@@ -226,7 +216,7 @@ def _findings(summ: pd.DataFrame, ps: pd.DataFrame, n: int, total: int) -> list[
     return out
 
 
-def _curves(records, scale: Scale, seeds, summ) -> CurveFigure:
+def _curves(records, scale: WorldScale, seeds, summ) -> CurveFigure:
     n, total = scale.transfer_cycles, scale.transfer_source_cycles + scale.transfer_cycles
     panels = []
     for c, bc in zip(summ["target"], summ["best_constant"], strict=True):

@@ -41,6 +41,7 @@ from anmrehab.data.trsp import (
     normalise_side,
 )
 from anmrehab.errors import DatasetError, OptionError
+from anmrehab.metrics import dtw
 from anmrehab.report.trsp_figures import dendrogram_figure
 
 __all__ = [
@@ -75,8 +76,6 @@ def trajectory_distance(a, b, metric: str = "euclidean") -> float:
     pa = a.points if isinstance(a, Trajectory) else np.asarray(a, dtype=np.float64)
     pb = b.points if isinstance(b, Trajectory) else np.asarray(b, dtype=np.float64)
     if metric == "dtw":
-        from anmrehab.metrics import dtw  # lazy: metrics is a sibling leaf package
-
         return float(dtw(pa, pb))
     if pa.shape != pb.shape:
         raise DatasetError(

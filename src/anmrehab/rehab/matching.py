@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.cluster.hierarchy import linkage
+from scipy.cluster.hierarchy import leaves_list, linkage
 from scipy.spatial.distance import squareform
 
 from anmrehab.data.trsp import (
@@ -101,7 +101,6 @@ class MatchResult:
         rest = [p for p in self.distances.index if p not in self.clustered]
         if self.row_linkage is None:
             return list(self.clustered) + rest
-        from scipy.cluster.hierarchy import leaves_list
 
         return [self.clustered[i] for i in leaves_list(self.row_linkage)] + rest
 

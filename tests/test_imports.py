@@ -21,7 +21,9 @@ import anmrehab
 
 PACKAGE = Path(anmrehab.__file__).parent
 #: Optional extras: imported where they are used, so that a missing one is a clear error.
-OPTIONAL = {"distributed", "dask", "cma", "fastdtw"}
+OPTIONAL = {"distributed", "dask", "cma", "fastdtw", "yourdfpy"}
+#: Platform back-ends of a core dependency, present only on some machines.
+OPTIONAL_MODULES = {"mujoco.egl", "mujoco.osmesa"}
 
 
 def module_name(path: Path, root: Path) -> str:
@@ -133,7 +135,7 @@ def local_imports(root: Path) -> list[str]:
         tree = ast.parse(path.read_text(encoding="utf-8"))
         is_pkg = path.name == "__init__.py"
         for mod, line, nested, _ in imports(tree, name, is_pkg, top_level=False):
-            if nested and mod.split(".")[0] not in OPTIONAL:
+            if nested and mod.split(".")[0] not in OPTIONAL and mod not in OPTIONAL_MODULES:
                 bad.append(f"{path.relative_to(root.parent)}:{line} {mod}")
     return bad
 

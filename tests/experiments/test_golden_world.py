@@ -259,11 +259,6 @@ def test_table5_triples_and_pairs_follow_the_chain():
     assert row(t5, to=P)["after"] == 3.5  # 4 → T → P: after 3 and 4
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Table 5 pools a single's 4 → T → S stages with its 4 → T → P → S chains; the "
-    "module documents (and the paper's Table 5 means) the third stage only",
-)
 def test_table5_a_single_is_the_third_stage_of_its_chains():
     t5 = _tables()["table5"].summary
     # 4 → T → P → shrug: after 1 (seed 0) and 2 (seed 1) → 1.5; the second stage T → shrug

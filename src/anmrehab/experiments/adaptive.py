@@ -210,7 +210,13 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
     t5_parts = [d1.assign(chains=1)]
     d2 = rows[rows["depth"] == 2]
     d3 = rows[rows["depth"] == 3]
-    sub2 = d2[[world.is_subset(t, f) for f, t in zip(d2["from"], d2["to"], strict=True)]]
+    # the chain 4 → T → P → S: pairs at the second stage, singles only at the third
+    sub2 = d2[
+        [
+            world.is_subset(t, f) and world.dof(t) == 2
+            for f, t in zip(d2["from"], d2["to"], strict=True)
+        ]
+    ]
     t5_parts.append(_pool(sub2, world.ALL4, pd.Series(True, index=sub2.index)))
     sub3 = d3[[world.is_subset(t, f) for f, t in zip(d3["from"], d3["to"], strict=True)]]
     t5_parts.append(_pool(sub3, world.ALL4, pd.Series(True, index=sub3.index)))

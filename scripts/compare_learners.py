@@ -83,7 +83,7 @@ def build_learner(name: str, opts: dict):
 
 # ----------------------------------------------------------------------------- suites
 def _stream_rng(*parts) -> np.random.Generator:
-    from anmrehab.experiments.runs import stable_hash
+    from anmrehab.experiments.framework.spec import stable_hash
 
     ss = np.random.SeedSequence([stable_hash("/".join(str(p) for p in parts))])
     return np.random.Generator(np.random.PCG64(ss))
@@ -184,7 +184,7 @@ def make_task(suite: str, key: str, seed: int):
 
 def run_rng(suite: str, learner: str, key: str, seed: int) -> np.random.Generator:
     """The learner's random stream; on the world suite the one ``anmrehab compare`` uses."""
-    from anmrehab.experiments.runs import stable_hash
+    from anmrehab.experiments.framework.spec import stable_hash
 
     stream = f"compare/world/{learner}/{key}" if suite == "world" else f"{suite}/{learner}/{key}"
     return np.random.Generator(

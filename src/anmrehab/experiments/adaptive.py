@@ -43,6 +43,7 @@ from anmrehab.experiments.common import (
 )
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
+from anmrehab.experiments.verdicts import ranks_agree, verdict, within_spread
 from anmrehab.report.tables import Column, Table
 
 __all__ = ["EXPERIMENT", "specs", "tables"]
@@ -163,33 +164,54 @@ def _finish(
 
 
 def _cols(with_first_paper: bool = False) -> list[Column]:
-    cols = [
-        Column("carry-over DTW", "carry_over"),
-        Column("DTW at cycle 1", "first", "paper_first" if with_first_paper else None),
-        Column("DTW after the stage", "after", "paper_after"),
+    cols = [] if with_first_paper else [Column("carry-over DTW", "carry_over", dtw=True)]
+    cols += [
+        Column("DTW at cycle 1", "first", "paper_first" if with_first_paper else None, dtw=True),
+        Column("DTW after the stage", "after", "paper_after", dtw=True),
     ]
     if with_first_paper:
         cols.append(Column("improvement rate, %", "rate", "paper_improvement_rate_pct", fmt=".1f"))
-    cols += [
-        Column("best-constant DTW", "best_constant", spread=False),
-        Column("after / best constant", "after_over_constant", fmt=".3f"),
-    ]
+    cols += [Column("best-constant DTW", "best_constant", spread=False, dtw=True)]
     return cols
 
 
-def _table(no: str, title: str, summ, per, *, note: str, first=False, subset=False) -> Table:
+def _table(
+    no: str, title: str, summ, per, *, note: str, seeds: int, first=False, subset=False
+) -> Table:
     """Table ``no`` of the adaptive experiment, its rows from → to."""
     cols = _cols(first)
     if subset:
         cols.append(Column("subset of the source", "subset", spread=False, fmt=""))
     notes = [*(COMMON_NOTES[:1] if first else COMMON_NOTES), note]
     keys, heads = ["from_label", "to_label"], ["from", "to"]
-    return Table(f"table{no}", title, keys, heads, summ, per, cols, (no,), notes=notes)
+    checks = (
+        within_spread(summ, "rate", "paper_improvement_rate_pct", seeds, "improvement rate")
+        if first
+        else ranks_agree(summ, "after", "paper_after", "DTWs after the stage")
+    )
+    return Table(
+        f"table{no}",
+        title,
+        keys,
+        heads,
+        summ,
+        per,
+        cols,
+        (no,),
+        notes=notes,
+        constant="best_constant",
+        points=world.N_POINTS,
+        verdict=verdict(
+            "improvement rate of the first stage" if first else "ranks of the DTW after the stage",
+            checks,
+        ),
+    )
 
 
 COMMON_NOTES = [
-    "Ours: median [q25–q75] across seeds; the paper: its single run. DTW units differ (ours: "
-    "metres); compare rates and ratios to the best constant.",
+    "Ours: the median across seeds and its IQR; the paper: its single run. DTW units differ (ours: "
+    "metres summed along the path; cm/pt: per point); compare rates, ratios to the best "
+    "constant (× b.c.) and ranks.",
     "Carry-over DTW: the inherited elite on the new task before any cycle (the input changes "
     "at every stage, so the spike trains are recomputed).",
 ]
@@ -230,36 +252,37 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
 
     out = [
         _table("4", f"Table 4: adaptive learning from four to three DOF ({c} cycles per stage, "
-               "from scratch)", t4, d1, first=True,
+               "from scratch)", t4, d1, first=True, seeds=len(seeds),
                note="The first stage starts from scratch, so there is no carry-over."),
         _table("5", "Table 5: from four to three DOF, then to two, finally to one (chains of "
-               "subsets)", t5, pd.concat(t5_parts) if t5_parts else d1,
+               "subsets)", t5, pd.concat(t5_parts) if t5_parts else d1, seeds=len(seeds),
                note="Triples: the first stage; pairs: the second stage over the two triples "
                "that contain the pair; singles: the third stage over the six chains "
                "S ⊂ P ⊂ T. Each seed contributes the mean over its chains."),
         _table("6", "Table 6: from three DOF to two and to one (each cell one stage from the "
-               "triple's state)", t6, d2, subset=True,
+               "triple's state)", t6, d2, subset=True, seeds=len(seeds),
                note="The paper fills every cell, so targets that are not subsets of the source "
                "are learned too (column 'subset')."),
         _table("7", "Table 7: from two DOF to one (the third stage of the chains 4 → T → P → S)",
-               t7, d3, subset=True,
+               t7, d3, subset=True, seeds=len(seeds),
                note="Row P pools the chains through the two triples that contain P (mean per "
                "seed)."),
     ]  # fmt: skip
     for t in out:
         t.findings = _findings(t)
+        t.standing = _standing(t)
     figures = [
         first_stage_curves(records, seeds, triples, c),
         chain_curves(records, seeds, triples, pairs, singles, c),
         grid_figure(
             "table6_grid",
-            "Table 6: DTW after the stage, from three DOF",
+            "Table 6: DTW after the stage, from three DOF, ranked",
             t6,
             triples,
             pairs + singles,
         ),
         grid_figure(
-            "table7_grid", "Table 7: DTW after the stage, from two DOF", t7, pairs, singles
+            "table7_grid", "Table 7: DTW after the stage, from two DOF, ranked", t7, pairs, singles
         ),
     ]
     return ExperimentResult(
@@ -281,20 +304,34 @@ def _findings(t: Table) -> list[str]:
     if s.empty or s["paper_after"].isna().all():
         return []
     ok = s.dropna(subset=["after", "paper_after"])
+    n = len(ok)
     out = [
-        f"{t.id}: median DTW after the stage, ours {ok['after'].median():.2f} m against the "
-        f"paper's {ok['paper_after'].median():.2f}; ours / best constant median "
-        f"{ok['after_over_constant'].median():.3f}."
+        f"After the stage our DTW is a median {ok['after_over_constant'].median():.2f} times "
+        f"the best constant's over the {n} cells, or "
+        f"{ok['after'].median() * 100 / world.N_POINTS:.1f} cm a point."
     ]
-    if len(ok) >= 3:
-        rho = ok[["after_over_constant", "paper_after"]].rank().corr().iloc[0, 1]
+    if n >= 3:
+        rho = ok[["after", "paper_after"]].rank().corr().iloc[0, 1]
         out.append(
-            f"{t.id}: rank correlation between our after/best-constant and the "
-            f"paper's DTW over {len(ok)} cells: {rho:.2f}."
+            f"Ranked over the {n} cells, our DTWs after the stage and the paper's agree with "
+            f"a rank correlation of {rho:.2f}."
         )
     if "carry_over" in s and s["carry_over"].notna().any():
+        co = (s["carry_over"] / s["best_constant"]).median()
+        worse = "worse" if co > 1 else "better"
         out.append(
-            f"{t.id}: carry-over DTW / best constant, median "
-            f"{(s['carry_over'] / s['best_constant']).median():.2f}."
+            f"On entering the stage, the inherited elite's DTW (the carry-over) is a median "
+            f"{co:.2f} times the best constant's: it starts {worse} than a flat line."
         )
     return out
+
+
+def _standing(t: Table) -> list[str]:
+    s = t.summary.dropna(subset=["after_over_constant"]) if not t.summary.empty else t.summary
+    if s.empty:
+        return []
+    below = int((s["after_over_constant"] < 1).sum())
+    return [
+        f"after the stage the ANM is closer to its target than the best flat line in {below} "
+        f"of {len(s)} cells."
+    ]

@@ -10,7 +10,14 @@ from anmrehab.experiments import world
 from anmrehab.experiments.common import band, first_stage_panel, history, record_of
 from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, Panel
 
-__all__ = ["ADAPTIVE", "chain_curves", "first_stage_curves", "grid_figure"]
+__all__ = [
+    "ADAPTIVE",
+    "chain_curves",
+    "first_stage_curves",
+    "grid_figure",
+    "grid_values",
+    "rank_grids",
+]
 
 #: The experiment's name (its records' folder).
 ADAPTIVE = "adaptive"
@@ -27,8 +34,11 @@ def first_stage_curves(records, seeds, triples, c) -> CurveFigure:
         f"Table 4: first adaptive stage, 4 → 3 DOF ({c} cycles, median and IQR)",
         panels,
         ncols=4,
-        caption="Learning curves of the first stage (from scratch).",
-        ylabel="best DTW (m)",
+        caption="Learning curves of the first stage (from scratch), as DTW per point (cm); "
+        "dashed: the target's best-constant DTW.",
+        ylabel="best DTW per point, cm",
+        table="table4",
+        y_factor=100 / world.N_POINTS,
     )
 
 
@@ -76,32 +86,61 @@ def chain_curves(records, seeds, triples, pairs, singles, c) -> CurveFigure:
         f"Table 5: chains from the 4-DOF movement, stages end "
         f"to end ({c} cycles each; median and IQR over seeds and chains)",
         panels,
-        ncols=5,
+        ncols=4,
         caption="Each panel is the chain that ends in its "
-        "movement; the jump after each switch is the carry-over.",
-        ylabel="best DTW (m)",
+        "movement; the jump after each switch is the carry-over. DTW per point, cm.",
+        ylabel="best DTW per point, cm",
+        table="table5",
+        y_factor=100 / world.N_POINTS,
     )
+
+
+def grid_values(summ: pd.DataFrame, rows: list[str], cols: list[str], col: str) -> np.ndarray:
+    """The cells ``col`` of ``summ`` (from → to) as a rows × cols grid (NaN: no cell)."""
+    g = np.full((len(rows), len(cols)), np.nan)
+    if col in summ:
+        for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):
+            if f in rows and t in cols:
+                g[rows.index(f), cols.index(t)] = v
+    return g
+
+
+def rank_grids(summ, rows, cols, ours: str, paper: str) -> tuple[np.ndarray, np.ndarray]:
+    """Ours and the paper's grids ranked over the cells both have: 1 is the lowest value,
+    ties share their mean rank, a cell either lacks is blank in both."""
+    a, b = grid_values(summ, rows, cols, ours), grid_values(summ, rows, cols, paper)
+    both = np.isfinite(a) & np.isfinite(b)
+    out = []
+    for g in (a, b):
+        r = np.full(g.shape, np.nan)
+        r[both] = pd.Series(g[both]).rank().to_numpy()
+        out.append(r)
+    return out[0], out[1]
 
 
 def grid_figure(
     fid: str, title: str, summ: pd.DataFrame, rows: list[str], cols: list[str]
 ) -> HeatmapFigure:
-    """Ours (median after-DTW) beside the paper's, rows from, columns to."""
-
-    def grid(col):
-        g = np.full((len(rows), len(cols)), np.nan)
-        if col in summ:
-            for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):
-                if f in rows and t in cols:
-                    g[rows.index(f), cols.index(t)] = v
-        return g
-
+    """Ours (median DTW after the stage) beside the paper's, as ranks over the cells both
+    have, on one colour scale (raw DTWs are in different units); rows from, columns to."""
+    ours, paper = rank_grids(summ, rows, cols, "after", "paper_after")
     r = [world.label(x) for x in rows]
     k = [world.label(x) for x in cols]
+    n = int(np.isfinite(ours).sum())
+    rho = pd.Series(ours[np.isfinite(ours)]).corr(pd.Series(paper[np.isfinite(paper)]))
     return HeatmapFigure(
         fid,
-        title,
-        [Grid("ours (median)", r, k, grid("after")), Grid("paper", r, k, grid("paper_after"))],
-        colorbar="DTW (own units)",
-        caption="Rows: the stage's input (the movement learned before); columns: its target.",
+        f"{title} (rank correlation {rho:.2f})" if n >= 3 else title,
+        [
+            Grid("ours (median over seeds)", r, k, ours, fmt=".0f"),
+            Grid("the paper's", r, k, paper, fmt=".0f"),
+        ],
+        colorbar=f"rank of the DTW after the stage (1 = lowest of {n})",
+        caption="Rows: the stage's input (the movement learned before); columns: its target. "
+        "Each cell is the rank of its DTW among the table's cells, ours and the paper's on "
+        "the same scale: raw DTWs are in different units, ranks are comparable.",
+        table=fid.split("_", 1)[0],
+        shared=True,
+        vmin=1,
+        vmax=max(n, 2),
     )

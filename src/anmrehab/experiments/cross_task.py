@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.experiments import world
+from anmrehab.experiments.adaptive_figures import rank_grids
 from anmrehab.experiments.common import (
     ExperimentResult,
     first_stage_panel,
@@ -28,6 +29,7 @@ from anmrehab.experiments.common import (
 )
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
+from anmrehab.experiments.verdicts import ranks_agree, verdict
 from anmrehab.metrics import dtw
 from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, ScatterFigure
 from anmrehab.report.figures import ScatterSeries as Series
@@ -113,16 +115,16 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         summ.insert(0, "from_label", [world.label(f) for f in summ["from"]])
         summ.insert(1, "to_label", [world.label(t) for t in summ["to"]])
         cols = [
-            Column("source DTW before the switch", "source_final"),
-            Column("carry-over DTW", "carry_over"),
+            Column("source DTW before the switch", "source_final", dtw=True),
+            Column("carry-over DTW", "carry_over", dtw=True),
             Column(
                 f"DTW at cycle {scale.cross_cycles} after the switch",
                 "first",
                 "paper_first_cycle_dtw",
+                dtw=True,
             ),
-            Column("best-constant DTW of the new target", "best_constant", spread=False),
-            Column("first / best constant", "first_over_constant", fmt=".3f"),
-            Column("DTW(source target, new target)", "target_distance", spread=False),
+            Column("best-constant DTW of the new target", "best_constant", spread=False, dtw=True),
+            Column("DTW(source target, new target)", "target_distance", spread=False, dtw=True),
         ]
         t = Table(
             f"table{no}",
@@ -134,9 +136,16 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
             ps,
             cols,
             (no,),
+            constant="best_constant",
+            points=world.N_POINTS,
+            verdict=verdict(
+                "ranks of the first-cycle DTW",
+                ranks_agree(summ, "first", "paper_first_cycle_dtw", "first-cycle DTWs"),
+            ),
             notes=[
-                "Ours: median [q25–q75] across seeds; the paper: its single run. DTW "
-                "units differ (ours: metres).",
+                "Ours: the median across seeds and its IQR; the paper: its single run. DTW "
+                "units differ (ours: metres along the path, cm/pt per point; × b.c.: the "
+                "ratio to the new target's best constant); compare ranks.",
                 "The input stays the source movement's trajectory, so the transferred "
                 "elite's output is unchanged by the switch: the carry-over DTW is the "
                 "distance from the source's learned output to the new target.",
@@ -146,21 +155,32 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         out.append(t)
         names = groups[k]
         labels = [world.label(n) for n in names]
+        ours_r, paper_r = rank_grids(summ, names, names, "first", "paper_first_cycle_dtw")
+        cells = int(np.isfinite(ours_r).sum())
         heat.append(
             HeatmapFigure(
                 f"table{no}_grid",
-                f"Table {no}: DTW after the first cycle on the new {k}-DOF target",
+                f"Table {no}: DTW after the first cycle on the new {k}-DOF target, ranked",
                 [
-                    Grid("ours (median)", labels, labels, _grid(summ, names, "first")),
-                    Grid("paper", labels, labels, _grid(summ, names, "paper_first_cycle_dtw")),
+                    Grid("ours (median over seeds)", labels, labels, ours_r, fmt=".0f"),
+                    Grid("the paper's", labels, labels, paper_r, fmt=".0f"),
                 ],
-                colorbar="DTW (own units)",
-                caption="Rows: the movement learned first; columns: the movement switched to.",
+                colorbar=f"rank of the first-cycle DTW (1 = lowest of {cells})",
+                caption="Rows: the movement learned first; columns: the movement switched to. "
+                "Each cell is the rank of its DTW among the table's cells, ours and the paper's "
+                "on one scale (raw DTWs are in different units).",
+                table=f"table{no}",
+                shared=True,
+                vmin=1,
+                vmax=max(cells, 2),
             )
         )
+        per_point = 100 / world.N_POINTS
         scatter.append(
             Series(
-                f"{k} DOF", summ["target_distance"].to_numpy(float), summ["first"].to_numpy(float)
+                f"{k} DOF",
+                per_point * summ["target_distance"].to_numpy(float),
+                per_point * summ["first"].to_numpy(float),
             )
         )
     figures = heat
@@ -170,10 +190,11 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
                 "table9_11_distance",
                 "Tables 9–11: first-cycle DTW against the distance between the targets",
                 scatter,
-                "DTW(source target, new target), m",
-                "DTW after the first cycle (median), m",
+                "DTW(source target, new target) per point, cm",
+                "DTW after the first cycle (median) per point, cm",
                 diagonal=True,
                 caption="Points near y = x: the first cycle keeps the source's output.",
+                table="table11",
             )
         )
         figures.append(_source_curves(records, scale, seeds, groups))
@@ -192,33 +213,25 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
     )
 
 
-def _grid(summ: pd.DataFrame, names: list[str], col: str):
-    g = np.full((len(names), len(names)), np.nan)
-    idx = {n: i for i, n in enumerate(names)}
-    for f, t, v in zip(summ["from"], summ["to"], summ[col], strict=True):
-        if f in idx and t in idx:
-            g[idx[f], idx[t]] = v
-    return g
-
-
 def _findings(t: Table) -> list[str]:
     s = t.summary.dropna(subset=["first"])
     if s.empty:
         return []
+    r = s["first_over_constant"]
     out = [
-        f"{t.id}: first-cycle DTW / best constant of the new target, median "
-        f"{s['first_over_constant'].median():.2f} (range {s['first_over_constant'].min():.2f}"
-        f"–{s['first_over_constant'].max():.2f})."
+        f"After the first cycle on the new target our DTW is a median {r.median():.2f} times "
+        f"its best constant's ({r.min():.2f} to {r.max():.2f} across the {len(s)} switches)."
     ]
     if len(s) >= 3:
         rho = s[["first", "target_distance"]].rank().corr().iloc[0, 1]
         both = s.dropna(subset=["paper_first_cycle_dtw"])
         line = (
-            f"{t.id}: rank correlation of the first-cycle DTW with DTW(source, target): {rho:.2f}"
+            f"The first-cycle DTW follows the distance between the two targets (rank "
+            f"correlation {rho:.2f})"
         )
         if len(both) >= 3:
             rp = both[["first", "paper_first_cycle_dtw"]].rank().corr().iloc[0, 1]
-            line += f"; with the paper's first-cycle DTW: {rp:.2f}"
+            line += f", and ranks the switches as the paper's does with {rp:.2f}"
         out.append(line + ".")
     return out
 
@@ -235,7 +248,8 @@ def _source_curves(records, scale, seeds, groups) -> CurveFigure:
         "Tables 9–11: learning the source movements "
         f"({scale.cross_source_cycles} cycles, input = the movement itself)",
         panels,
-        ncols=5,
-        caption="Median and IQR over seeds.",
-        ylabel="best DTW (m)",
+        ncols=4,
+        caption="Median and IQR over seeds, as DTW per point (cm); dashed: the best-constant DTW.",
+        ylabel="best DTW per point, cm",
+        y_factor=100 / world.N_POINTS,
     )

@@ -28,6 +28,7 @@ from anmrehab.experiments.common import (
 from anmrehab.experiments.framework.history import at_cycle
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
+from anmrehab.experiments.verdicts import ranks_agree, verdict, within_spread
 from anmrehab.report.figures import BarFigure, BarSeries, CurveFigure, Panel
 from anmrehab.report.tables import Column, Table
 
@@ -148,7 +149,13 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
     summ.insert(1, "movement", [world.label(c) for c in summ["target"]])
     r, f = scale.report_cycle, scale.perpetual_cycles
     cols = [
-        Column(f"DTW at cycle {r}", "dtw_report", "paper_dtw_600", paper_header="DTW at cycle 600"),
+        Column(
+            f"DTW at cycle {r}",
+            "dtw_report",
+            "paper_dtw_600",
+            paper_header="DTW at cycle 600",
+            dtw=True,
+        ),
         Column(
             f"improvement rate at {r}, %",
             "rate_report",
@@ -158,10 +165,11 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         ),
         Column(f"R² at {r}", "r2_report", "paper_r2", paper_header="R² at 600"),
         Column(f"R² per axis at {r}", "r2_axes_report"),
-        Column(f"DTW at cycle {f}", "dtw_final"),
-        Column("DTW at cycle 1", "dtw_first"),
-        Column("best-constant DTW", "best_constant", spread=False),
-        Column(f"DTW at {r} / best constant", "report_over_constant", fmt=".3f"),
+        Column("best-constant DTW", "best_constant", spread=False, dtw=True),
+        Column("DTW at cycle 1", "dtw_first", dtw=True, detail=True),
+        Column(f"DTW at cycle {f}", "dtw_final", dtw=True, detail=True),
+        Column(f"improvement rate at {f}, %", "rate_final", fmt=".1f", detail=True),
+        Column(f"R² at {f}", "r2_final", detail=True),
     ]
     t3 = Table(
         id="table3",
@@ -174,19 +182,34 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         columns=cols,
         paper_tables=("3",),
         notes=[
-            "Ours: median [q25–q75] across seeds; the paper: its single run.",
+            "Ours: the median across seeds and its IQR; the paper: its single run.",
             "Improvement rate (Eq. 4) from the DTW after the first cycle (v1) to the DTW at "
             f"cycle {r} (v2).",
             "Best-constant DTW: Σ |target − per-axis median|, the DTW of the best flat line. "
-            "A learned trajectory worth the name is well below it.",
-            "DTW units differ: ours are metres (fingertip x, y, z summed over the three "
-            "per-axis DTWs, Eq. 3); the paper's V-REP units are not stated. Compare rates, R² "
-            "and the ratio to the best constant, not raw DTWs.",
+            "A learned trajectory worth the name is well below it (× b.c. under each DTW).",
+            "DTW units differ: ours sum the fingertip's x, y and z distances along the path "
+            "(Eq. 3), in metres (cm/pt: per point); the paper's V-REP units are not stated. "
+            "Compare rates, R² and the ratio to the best constant, not raw DTWs.",
             "R²: over the flattened (x, y, z) values (docs/model.md §9). 'R² per axis': the mean "
             "of the three axes' R², what scikit-learn's r2_score gives for (N, 3) arrays; an axis "
             "that barely moves makes it very negative.",
         ],
-        findings=_findings(summ),
+        findings=_findings(summ, r),
+        constant="best_constant",
+        points=world.N_POINTS,
+        verdict=verdict(
+            f"improvement rate (Eq. 4) and R² at cycle {r}",
+            within_spread(
+                summ,
+                "rate_report",
+                "paper_improvement_rate_pct",
+                len(seeds),
+                "improvement rate",
+                "movements",
+            ),
+            ranks_agree(summ, "r2_axes_report", "paper_r2", "R² (per axis)"),
+        ),
+        standing=_standing(summ, r),
     )
     return ExperimentResult(
         discussion=DISCUSSION,
@@ -202,29 +225,41 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
     )
 
 
-def _findings(summ: pd.DataFrame) -> list[str]:
+def _findings(summ: pd.DataFrame, r: int) -> list[str]:
     out = []
     if summ.empty:
         return out
     ours, paper = summ["rate_report"], summ["paper_improvement_rate_pct"]
+    ratio = summ["report_over_constant"]
     out.append(
-        f"Median improvement rate over the movements: ours {np.nanmedian(ours):.1f} %, "
-        f"the paper's {np.nanmedian(paper):.1f} %."
+        f"Over the {len(summ)} movements, the median improvement rate at cycle {r} is "
+        f"{np.nanmedian(ours):.1f} % for us and {np.nanmedian(paper):.1f} % in the paper."
     )
     out.append(
-        "Median DTW at the report cycle relative to the best constant: "
-        f"{np.nanmedian(summ['report_over_constant']):.3f} "
-        f"(range {summ['report_over_constant'].min():.3f}–"
-        f"{summ['report_over_constant'].max():.3f})."
+        f"At cycle {r} our DTW is a median {np.nanmedian(ratio):.2f} times the best "
+        f"constant's ({ratio.min():.2f} to {ratio.max():.2f} across movements), or "
+        f"{np.nanmedian(summ['dtw_report']) * 100 / world.N_POINTS:.1f} cm a point."
     )
     out.append(
-        f"R² at the report cycle: ours median {np.nanmedian(summ['r2_report']):.2f} "
-        f"(lowest {summ['r2_report'].min():.2f}), the paper's median "
-        f"{np.nanmedian(summ['paper_r2']):.2f} (lowest {summ['paper_r2'].min():.2f}); "
-        f"ours per axis median {np.nanmedian(summ['r2_axes_report']):.2f} (lowest "
-        f"{summ['r2_axes_report'].min():.2f})."
+        f"Our R² over the flattened values has a median of {np.nanmedian(summ['r2_report']):.2f} "
+        f"(lowest {summ['r2_report'].min():.2f}); per axis, as scikit-learn averages it, "
+        f"{np.nanmedian(summ['r2_axes_report']):.2f} (lowest "
+        f"{summ['r2_axes_report'].min():.2f}); the paper's median is "
+        f"{np.nanmedian(summ['paper_r2']):.2f} (lowest {summ['paper_r2'].min():.2f})."
     )
     return out
+
+
+def _standing(summ: pd.DataFrame, r: int) -> list[str]:
+    if summ.empty:
+        return []
+    ratio = summ["report_over_constant"]
+    below = int((ratio < 1).sum())
+    return [
+        f"at cycle {r} the ANM's path is closer to its target than the best flat line "
+        f"in {below} of {len(summ)} movements (median DTW {np.nanmedian(ratio):.2f}× the "
+        f"best constant's)."
+    ]
 
 
 def _curves(records: dict, scale: WorldScale, seeds: list[int], summ: pd.DataFrame) -> CurveFigure:
@@ -248,11 +283,14 @@ def _curves(records: dict, scale: WorldScale, seeds: list[int], summ: pd.DataFra
         title=f"Table 3, perpetual learning: best DTW per cycle "
         f"(median and IQR over {len(seeds)} seeds)",
         panels=panels,
-        ncols=5,
+        ncols=4,
         sharey=False,
-        caption="Learning curves of the perpetual runs; dashed: the best-constant DTW of the "
-        "target; dotted: the report cycle.",
-        ylabel="best DTW (m)",
+        caption="Learning curves of the perpetual runs, as DTW per point (the DTW over the "
+        f"{world.N_POINTS} points, in cm); dashed: the best-constant DTW of the target; dotted: "
+        "the report cycle.",
+        ylabel="best DTW per point, cm",
+        table="table3",
+        y_factor=100 / world.N_POINTS,
     )
 
 
@@ -276,7 +314,9 @@ def _rate_bars(summ: pd.DataFrame, r: int) -> BarFigure:
             ),
         ],
         ylabel="improvement rate, %",
-        caption="Improvement rate (Eq. 4) from the first cycle to the report cycle.",
+        caption="Improvement rate (Eq. 4) from the first cycle to the report cycle; ours: "
+        "median with IQR whiskers over seeds.",
+        table="table3",
     )
 
 

@@ -17,12 +17,16 @@ from anmrehab.experiments.framework.plan import RunPlan, seed_list
 from anmrehab.experiments.framework.run import Outcome, run_plan
 from anmrehab.experiments.framework.store import run_specs
 from anmrehab.experiments.scales import SCALES, WorldScale
+from anmrehab.experiments.world import N_POINTS
 from anmrehab.report.document import (
+    MORE_COLUMNS,
     OURS_AND_PAPER,
     Report,
-    fmt_seconds,
+    dtw_note,
     machine_line,
     params_lines,
+    runs_line,
+    seeds_phrase,
 )
 from anmrehab.report.document import write_report as write_document
 
@@ -72,13 +76,11 @@ def header_lines(manifest: dict) -> list[str]:
     seeds = st.get("seeds", [])
     return [
         f"- anmrehab {st.get('anmrehab_version', '?')}, scale **{sc.get('name', '?')}** "
-        f"({sc.get('description', '')}), {len(seeds)} seeds ({', '.join(map(str, seeds))}).",
+        f"({sc.get('description', '')}), {seeds_phrase(seeds)}.",
         f"- Command: `{COMMAND} --scale {sc.get('name', '?')} --seeds "
         f"{len(seeds)} --out DIR`; executor: {inv.get('executor', '?')}.",
         machine_line(manifest),
-        f"- Runs: {manifest.get('runs_total', '?')} ({manifest.get('cycles_total', 0):,} "
-        f"learning cycles); wall time {fmt_seconds(manifest.get('wall_time_s'))}, run time "
-        f"summed over runs {fmt_seconds(manifest.get('run_time_s'))}.",
+        runs_line(manifest, "learning cycles"),
         f"- Cycle counts: Table 3 runs {sc.get('perpetual_cycles')} cycles, read at "
         f"{sc.get('report_cycle')}; adaptive stages {sc.get('adaptive_cycles')} cycles each; "
         f"transfer source {sc.get('transfer_source_cycles')} and target "
@@ -90,9 +92,13 @@ def header_lines(manifest: dict) -> list[str]:
 
 READING = [
     OURS_AND_PAPER,
-    "DTW (Eq. 3) is the sum of the per-axis DTWs of the fingertip's x, y and z. Ours is in "
-    "metres on our MuJoCo arm; the paper's V-REP units are not stated and its arm differs, so "
-    "raw DTWs are not comparable across the two. Improvement rates, R² and rankings are.",
+    dtw_note(
+        "the fingertip's path and its target",
+        N_POINTS,
+        "Ours is on our MuJoCo arm; the paper's V-REP units are not stated and its arm differs.",
+        30,
+    ),
+    MORE_COLUMNS,
     "Best-constant DTW: the DTW of the best flat line (every point at the target's per-axis "
     "median, docs/model.md §9). An improvement rate measured from a random start says little "
     "unless the result is also well below this floor.",
@@ -104,9 +110,10 @@ REPORT = Report(
 )
 
 
-def write_report(out, sections, manifest: dict, *, figures: bool = True) -> list[Path]:
-    """Write every table (CSV, Markdown), figure (PNG), ``report.md`` and ``report.html``."""
-    return write_document(out, sections, manifest, REPORT, figures=figures)
+def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=None) -> list[Path]:
+    """Write every table (CSV, Markdown), figure (PNG), ``report.md``, ``report.html`` and
+    ``report_verdict.json`` (``finish``: see :func:`anmrehab.report.document.write_report`)."""
+    return write_document(out, sections, manifest, REPORT, figures=figures, finish=finish)
 
 
 def reproduce_world(

@@ -35,6 +35,7 @@ from anmrehab.experiments.common import (
 )
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
+from anmrehab.experiments.verdicts import same_winner, verdict, within_spread
 from anmrehab.metrics import dtw
 from anmrehab.report.figures import BarFigure, BarSeries, CurveFigure, Panel
 from anmrehab.report.tables import Column, Table
@@ -128,18 +129,27 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
     summ = summ.merge(paper_frame("8"), on="target", how="left")
     summ.insert(1, "movement", [world.label(c) for c in summ["target"]])
     cols = [
-        Column("without TL, cycle 1", "without_1", "paper_without_tl_1"),
-        Column("carry-over DTW", "carry_over"),
-        Column("with TL, cycle 1", "with_1", "paper_with_tl_1"),
+        Column(
+            "without TL, cycle 1", "without_1", "paper_without_tl_1", dtw=True, paper_detail=True
+        ),
+        Column("carry-over DTW", "carry_over", dtw=True),
+        Column("with TL, cycle 1", "with_1", "paper_with_tl_1", dtw=True),
         Column("rate at cycle 1, %", "rate_1", "paper_improvement_rate_1_pct", fmt=".1f"),
         Column(
             f"without TL, cycle {n}",
             "without_n",
             "paper_without_tl_800",
             paper_header="without TL, cycle 800",
+            dtw=True,
+            paper_detail=True,
         ),
         Column(
-            f"with TL, cycle {n}", "with_n", "paper_with_tl_800", paper_header="with TL, cycle 800"
+            f"with TL, cycle {n}",
+            "with_n",
+            "paper_with_tl_800",
+            paper_header="with TL, cycle 800",
+            dtw=True,
+            paper_detail=True,
         ),
         Column(
             f"rate at cycle {n}, %",
@@ -148,13 +158,13 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
             fmt=".1f",
             paper_header="rate at cycle 800, %",
         ),
-        Column(f"from scratch, cycle {total}", "scratch_total"),
-        Column(f"rate against {total} from scratch, %", "rate_total", fmt=".1f"),
-        Column("best-constant DTW", "best_constant", spread=False),
-        Column("DTW(source, target)", "target_distance", spread=False),
+        Column("DTW(source, target)", "target_distance", spread=False, dtw=True),
         Column("TL wins at 1", "wins_1", spread=False, fmt=""),
         Column(f"TL wins at {n}", "wins_n", spread=False, fmt=""),
         Column(f"TL wins against {total} from scratch", "wins_total", spread=False, fmt=""),
+        Column(f"from scratch, cycle {total}", "scratch_total", dtw=True, detail=True),
+        Column(f"rate against {total} from scratch, %", "rate_total", fmt=".1f", detail=True),
+        Column("best-constant DTW", "best_constant", spread=False, dtw=True, detail=True),
     ]
     t8 = Table(
         "table8",
@@ -167,7 +177,7 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         cols,
         ("8",),
         notes=[
-            "Ours: median [q25–q75] across seeds; rates are per seed, (without − with) / "
+            "Ours: the median across seeds and its IQR; rates are per seed, (without − with) / "
             "without × 100 (Eq. 4), then the median.",
             "Without TL: the Table 3 run of the target (same input, from scratch). With TL: "
             f"from the 4-DOF source's state after {src_n} cycles.",
@@ -178,6 +188,36 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
             "together; 'TL wins' counts the seeds where the transferred run is lower.",
         ],
         findings=_findings(summ, ps, n, total),
+        constant="best_constant",
+        points=world.N_POINTS,
+        verdict=verdict(
+            f"improvement rates of TL at cycles 1 and {n}, and whether TL wins",
+            within_spread(
+                summ,
+                "rate_1",
+                "paper_improvement_rate_1_pct",
+                len(seeds),
+                "rate at cycle 1",
+                "movements",
+            ),
+            within_spread(
+                summ,
+                "rate_n",
+                "paper_improvement_rate_800_pct",
+                len(seeds),
+                f"rate at cycle {n}",
+                "movements",
+            ),
+            same_winner(
+                summ.get("rate_n", []),
+                summ.get("paper_improvement_rate_800_pct", []),
+                f"TL wins or loses at cycle {n}",
+                "movements",
+            ),
+        )
+        if not summ.empty
+        else None,
+        standing=_standing(ps, total),
     )
     return ExperimentResult(
         discussion=DISCUSSION,
@@ -198,22 +238,32 @@ def _findings(summ: pd.DataFrame, ps: pd.DataFrame, n: int, total: int) -> list[
         return []
     k = len(ps)
     out = [
-        f"TL is lower at cycle 1 in {int(ps['wins_1'].sum())}/{k} (target, seed) pairs, at "
-        f"cycle {n} in {int(ps['wins_n'].sum())}/{k}, and against {total} cycles from scratch "
-        f"in {int(ps['wins_total'].sum())}/{k}.",
-        f"Median rate at cycle 1: ours {summ['rate_1'].median():.1f} %, the paper's "
-        f"{summ['paper_improvement_rate_1_pct'].median():.1f} %; at cycle {n}: ours "
-        f"{summ['rate_n'].median():.1f} %, the paper's "
-        f"{summ['paper_improvement_rate_800_pct'].median():.1f} %.",
+        f"Transfer gives the lower DTW at cycle 1 in {int(ps['wins_1'].sum())} of {k} "
+        f"(target, seed) pairs, at cycle {n} in {int(ps['wins_n'].sum())}, and against a run "
+        f"from scratch of {total} cycles in {int(ps['wins_total'].sum())}.",
+        f"The median rate at cycle 1 is {summ['rate_1'].median():.1f} % for us and "
+        f"{summ['paper_improvement_rate_1_pct'].median():.1f} % in the paper; at cycle {n}, "
+        f"{summ['rate_n'].median():.1f} % for us and "
+        f"{summ['paper_improvement_rate_800_pct'].median():.1f} % in the paper.",
     ]
     if len(summ) >= 3:
         rho = summ[["carry_over", "target_distance"]].rank().corr().iloc[0, 1]
         rho_p = summ[["with_1", "paper_with_tl_1"]].dropna().rank().corr().iloc[0, 1]
         out.append(
-            f"Rank correlation of the carry-over DTW with DTW(source, target): "
-            f"{rho:.2f}; of our with-TL cycle-1 DTW with the paper's: {rho_p:.2f}."
+            f"The carry-over DTW follows the distance between the two targets (rank "
+            f"correlation {rho:.2f}); our with-TL DTW at cycle 1 ranks the targets as the "
+            f"paper's does with a rank correlation of {rho_p:.2f}."
         )
     return out
+
+
+def _standing(ps: pd.DataFrame, total: int) -> list[str]:
+    if ps.empty:
+        return []
+    return [
+        f"against a run from scratch with as many cycles in total ({total}), transfer ends "
+        f"lower in {int(ps['wins_total'].sum())} of {len(ps)} (target, seed) pairs."
+    ]
 
 
 def _curves(records, scale: WorldScale, seeds, summ) -> CurveFigure:
@@ -245,10 +295,12 @@ def _curves(records, scale: WorldScale, seeds, summ) -> CurveFigure:
         "table8_curves",
         "Table 8: learning curves with and without transfer (median and IQR over seeds)",
         panels,
-        ncols=5,
+        ncols=4,
         caption=f"Red: from the source's state; blue: from scratch, shown to "
-        f"cycle {total} (= source + target cycles).",
-        ylabel="best DTW (m)",
+        f"cycle {total} (= source + target cycles). DTW per point, cm.",
+        ylabel="best DTW per point, cm",
+        table="table8",
+        y_factor=100 / world.N_POINTS,
     )
 
 
@@ -271,7 +323,10 @@ def _bars(summ, n: int, total: int) -> BarFigure:
             s("with_n", f"with TL, cycle {n}", "#d62728"),
             s("scratch_total", f"from scratch, cycle {total}", "#7f7f7f"),
         ],
-        ylabel="best DTW (m)",
+        ylabel="best DTW per point, cm",
         markers=[(summ["best_constant"].to_numpy(float), "best-constant DTW")],
-        caption="Median with IQR whiskers; black ticks: the best-constant DTW of the target.",
+        caption="Median with IQR whiskers over seeds, as DTW per point (cm); black ticks: the "
+        "best-constant DTW of the target.",
+        table="table8",
+        y_factor=100 / world.N_POINTS,
     )

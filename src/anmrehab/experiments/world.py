@@ -21,6 +21,7 @@ from anmrehab.tasks import ArmTask
 
 __all__ = [
     "ALL4",
+    "N_POINTS",
     "RANDOM",
     "by_dof",
     "combos",
@@ -32,6 +33,8 @@ __all__ = [
 ]
 
 RANDOM = "random"
+#: Points of every trajectory (its DTW over them is the DTW per point).
+N_POINTS = movements.N_POINTS
 #: The four movements together (the 4-DOF movement).
 ALL4 = movements.combination_name(movements.MOVEMENTS)
 _SHORT = {"shrug": "Shrug", "swing": "Swing", "side-lift": "Side-lift", "up-lift": "Up-lift"}

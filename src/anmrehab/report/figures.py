@@ -6,14 +6,19 @@
   transfer learning.
 - :class:`HeatmapFigure`: one or more grids of numbers side by side (ours beside the paper's).
 - :class:`ScatterFigure`: labelled points, e.g. first-cycle DTW against target distance.
+- :class:`ImageFigure`: a figure another function draws (e.g. the dendrogram of Fig. 12).
 
-Every figure is written as one PNG, atomically, by :func:`draw`. Nothing here knows how the
-numbers were computed.
+Every figure is written as one PNG at :data:`DPI` dots per inch, atomically, by :func:`draw`.
+A figure is at most :data:`MAX_WIDTH_IN` inches wide and its smallest text is 8 pt, so that a
+page showing it at its own size (96 CSS px an inch) fits it into 1280 px with legible labels.
+``table`` names the table a figure belongs beside. ``y_factor`` scales every value drawn
+(e.g. 100 / N turns a DTW into cm a point). Nothing here knows how the numbers were computed.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -22,17 +27,26 @@ import numpy as np
 from anmrehab.report.plots import _plt, save_figure
 
 __all__ = [
+    "DPI",
+    "MAX_WIDTH_IN",
     "Band",
     "BarFigure",
     "BarSeries",
     "CurveFigure",
     "Grid",
     "HeatmapFigure",
+    "ImageFigure",
     "Panel",
     "ScatterFigure",
     "ScatterSeries",
     "draw",
 ]
+
+#: Resolution of every figure, and the widest a figure may be (inches).
+DPI = 150
+MAX_WIDTH_IN = 12.6
+#: Font sizes (points): tick labels and legends, axis labels, panel titles, figure titles.
+SMALL, LABEL, PANEL, TITLE = 8.0, 9.0, 9.5, 11.0
 
 _COLORS = [
     "#1f77b4",
@@ -80,7 +94,9 @@ class CurveFigure:
     ylabel: str = "best DTW"
     sharey: bool = False
     caption: str = ""
-    panel_size: tuple[float, float] = (3.4, 2.3)
+    panel_size: tuple[float, float] = (3.05, 2.25)
+    table: str | None = None
+    y_factor: float = 1.0
 
 
 @dataclass
@@ -101,6 +117,8 @@ class BarFigure:
     ylabel: str = "DTW"
     markers: list[tuple[np.ndarray, str]] = field(default_factory=list)  # per-group (y, label)
     caption: str = ""
+    table: str | None = None
+    y_factor: float = 1.0
 
 
 @dataclass
@@ -110,6 +128,8 @@ class Grid:
     cols: list[str]
     values: np.ndarray  # (len(rows), len(cols)); NaN = blank
     fmt: str = ".1f"
+    xlabel: str = "to"
+    ylabel: str = "from"
 
 
 @dataclass
@@ -119,6 +139,11 @@ class HeatmapFigure:
     grids: list[Grid]
     colorbar: str = ""
     caption: str = ""
+    table: str | None = None
+    #: One colour scale for every grid (``vmin``/``vmax``, or the grids' joint range).
+    shared: bool = False
+    vmin: float | None = None
+    vmax: float | None = None
 
 
 @dataclass
@@ -138,10 +163,35 @@ class ScatterFigure:
     ylabel: str
     diagonal: bool = False
     caption: str = ""
+    table: str | None = None
+
+
+@dataclass
+class ImageFigure:
+    """A figure drawn by ``render(path, title)``, which writes the PNG and returns its path."""
+
+    id: str
+    title: str
+    render: Callable[[Path, str], Path]
+    caption: str = ""
+    table: str | None = None
 
 
 def _short(text: str, n: int = 40) -> str:
     return text if len(text) <= n else text[: n - 1] + "…"
+
+
+def _legend_below(fig, handles: dict, ncol: int = 4) -> None:
+    """The figure's legend in a row under the panels (constrained layout makes room)."""
+    if handles:
+        fig.legend(
+            list(handles.values()),
+            list(handles.keys()),
+            loc="outside lower center",
+            ncol=min(ncol, len(handles)),
+            fontsize=SMALL,
+            frameon=False,
+        )
 
 
 def _curves(spec: CurveFigure, plt):
@@ -149,10 +199,17 @@ def _curves(spec: CurveFigure, plt):
     ncols = max(1, min(spec.ncols, n))
     nrows = math.ceil(n / ncols)
     w, h = spec.panel_size
+    w = min(w, MAX_WIDTH_IN / ncols)
     fig, axes = plt.subplots(
-        nrows, ncols, figsize=(w * ncols, h * nrows + 0.7), squeeze=False, sharey=spec.sharey
+        nrows,
+        ncols,
+        figsize=(w * ncols, h * nrows + 0.9),
+        squeeze=False,
+        sharey=spec.sharey,
+        layout="constrained",
     )
     legend = {}
+    f = spec.y_factor
     for k, ax in enumerate(axes.flat):
         if k >= n:
             ax.set_visible(False)
@@ -162,52 +219,50 @@ def _curves(spec: CurveFigure, plt):
             ax.set_facecolor("#f0f0f0")
         for i, b in enumerate(p.bands):
             color = b.color or _COLORS[i % len(_COLORS)]
-            (line,) = ax.plot(b.x, b.median, b.style, color=color, lw=1.4)
-            ax.fill_between(b.x, b.q25, b.q75, color=color, alpha=0.22, lw=0)
+            (line,) = ax.plot(b.x, f * np.asarray(b.median), b.style, color=color, lw=1.4)
+            ax.fill_between(
+                b.x, f * np.asarray(b.q25), f * np.asarray(b.q75), color=color, alpha=0.22, lw=0
+            )
             legend.setdefault(b.label, line)
         for y, lab in p.hlines:
-            line = ax.axhline(y, color="0.35", ls="--", lw=0.9)
+            line = ax.axhline(f * y, color="0.35", ls="--", lw=0.9)
             legend.setdefault(lab, line)
         for x, lab in p.vlines:
             line = ax.axvline(x, color="0.55", ls=":", lw=0.9)
             legend.setdefault(lab, line)
-        ax.set_title(_short(p.title, 46), fontsize=8.5)
-        ax.tick_params(labelsize=7)
+        ax.set_title(_short(p.title, 44), fontsize=PANEL)
+        ax.tick_params(labelsize=SMALL)
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.25)
         if k % ncols == 0:
-            ax.set_ylabel(spec.ylabel, fontsize=8)
+            ax.set_ylabel(spec.ylabel, fontsize=LABEL)
         if k >= n - ncols:
-            ax.set_xlabel(spec.xlabel, fontsize=8)
-    fig.suptitle(spec.title, fontsize=11)
-    if legend:
-        fig.legend(
-            list(legend.values()),
-            list(legend.keys()),
-            loc="lower center",
-            ncol=min(4, len(legend)),
-            fontsize=8,
-            frameon=False,
-            bbox_to_anchor=(0.5, -0.01),
-        )
-    fig.tight_layout(rect=(0, 0.05, 1, 0.97))
+            ax.set_xlabel(spec.xlabel, fontsize=LABEL)
+    fig.suptitle(spec.title, fontsize=TITLE)
+    _legend_below(fig, legend)
     return fig
 
 
 def _bars(spec: BarFigure, plt):
     g = len(spec.groups)
     s = len(spec.series)
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.75 * g * max(1, s) / 2 + 2), 4.2))
+    width_in = min(MAX_WIDTH_IN, max(6.0, 0.32 * g * max(1, s) + 2.0))
+    fig, ax = plt.subplots(figsize=(width_in, 4.6), layout="constrained")
     x = np.arange(g)
     width = 0.8 / max(s, 1)
+    f = spec.y_factor
+    top = 0.0
     for i, ser in enumerate(spec.series):
         color = ser.color or _COLORS[i % len(_COLORS)]
         pos = x - 0.4 + width * (i + 0.5)
-        med = np.asarray(ser.median, float)
-        err = np.vstack([med - np.asarray(ser.q25, float), np.asarray(ser.q75, float) - med])
+        med = f * np.asarray(ser.median, float)
+        lo, hi = f * np.asarray(ser.q25, float), f * np.asarray(ser.q75, float)
+        err = np.vstack([med - lo, hi - med])
         ax.bar(pos, med, width * 0.92, color=color, label=ser.label, alpha=0.85)
         ax.errorbar(pos, med, yerr=np.clip(err, 0, None), fmt="none", ecolor="k", lw=0.8, capsize=2)
+        top = max(top, np.nanmax(np.concatenate([med, hi, [0.0]])))
     for j, (ys, lab) in enumerate(spec.markers):
+        ys = f * np.asarray(ys, float)
         ax.scatter(
             x,
             ys,
@@ -218,60 +273,77 @@ def _bars(spec: BarFigure, plt):
             label=lab,
             linewidths=1.6 if j == 0 else 1.0,
         )
+        top = max(top, np.nanmax(np.concatenate([ys, [0.0]])))
     ax.set_xticks(x)
-    ax.set_xticklabels(spec.groups, rotation=35, ha="right", fontsize=8)
-    ax.set_ylabel(spec.ylabel)
-    ax.set_ylim(bottom=0)
+    ax.set_xticklabels(
+        spec.groups, rotation=35 if g > 4 else 0, ha="right" if g > 4 else "center", fontsize=SMALL
+    )
+    ax.tick_params(axis="y", labelsize=SMALL)
+    ax.set_ylabel(spec.ylabel, fontsize=LABEL)
+    ax.set_ylim(0, top * 1.08 if top > 0 else 1.0)  # every whisker and marker inside
     ax.grid(axis="y", alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
-    ax.set_title(spec.title, fontsize=11)
-    fig.tight_layout()
+    ax.set_title(spec.title, fontsize=TITLE)
+    handles, labels = ax.get_legend_handles_labels()
+    _legend_below(fig, dict(zip(labels, handles, strict=True)), ncol=3)
     return fig
+
+
+def _heat_range(spec: HeatmapFigure) -> tuple[float, float] | None:
+    if not spec.shared:
+        return None
+    vals = np.concatenate([np.asarray(gr.values, float).ravel() for gr in spec.grids])
+    finite = vals[np.isfinite(vals)]
+    lo = spec.vmin if spec.vmin is not None else (float(finite.min()) if finite.size else 0.0)
+    hi = spec.vmax if spec.vmax is not None else (float(finite.max()) if finite.size else 1.0)
+    return lo, hi
 
 
 def _heatmaps(spec: HeatmapFigure, plt):
     k = len(spec.grids)
     ncell = max(len(gr.cols) for gr in spec.grids)
     nrow = max(len(gr.rows) for gr in spec.grids)
-    w, h = 0.95 * ncell + 2.8, 0.55 * nrow + 2.2
-    if k * ncell > 12:  # wide grids: one above the other
-        fig, axes = plt.subplots(k, 1, figsize=(w, k * h), squeeze=False)
+    w, h = 0.8 * ncell + 2.6, 0.5 * nrow + 2.3
+    stacked = k * w > MAX_WIDTH_IN
+    if stacked:  # wide grids: one above the other
+        w = min(w, MAX_WIDTH_IN)
+        fig, axes = plt.subplots(k, 1, figsize=(w, k * h), squeeze=False, layout="constrained")
     else:
-        fig, axes = plt.subplots(1, k, figsize=(k * w, h), squeeze=False)
+        fig, axes = plt.subplots(1, k, figsize=(k * w, h), squeeze=False, layout="constrained")
+    shared = _heat_range(spec)
     for ax, gr in zip(axes.flat, spec.grids):
         v = np.asarray(gr.values, float)
         finite = v[np.isfinite(v)]
-        vmax = float(finite.max()) if finite.size else 1.0
-        im = ax.imshow(np.ma.masked_invalid(v), cmap="viridis_r", vmin=0, vmax=vmax, aspect="auto")
+        lo, hi = shared or (0.0, float(finite.max()) if finite.size else 1.0)
+        im = ax.imshow(np.ma.masked_invalid(v), cmap="viridis_r", vmin=lo, vmax=hi, aspect="auto")
         for (i, j), val in np.ndenumerate(v):
             if np.isfinite(val):
+                dark = (val - lo) > 0.55 * (hi - lo)
                 ax.text(
                     j,
                     i,
                     f"{val:{gr.fmt}}",
                     ha="center",
                     va="center",
-                    fontsize=7.5,
-                    color="white" if val > 0.55 * vmax else "black",
+                    fontsize=SMALL,
+                    color="white" if dark else "black",
                 )
         ax.set_xticks(range(len(gr.cols)))
-        ax.set_xticklabels(gr.cols, rotation=40, ha="right", fontsize=7.5)
+        ax.set_xticklabels(gr.cols, rotation=35, ha="right", fontsize=SMALL)
         ax.set_yticks(range(len(gr.rows)))
-        ax.set_yticklabels(gr.rows, fontsize=7.5)
-        ax.set_xlabel("to", fontsize=8)
-        ax.set_ylabel("from", fontsize=8)
-        ax.set_title(gr.title, fontsize=9)
+        ax.set_yticklabels(gr.rows, fontsize=SMALL)
+        ax.set_xlabel(gr.xlabel, fontsize=LABEL)
+        ax.set_ylabel(gr.ylabel, fontsize=LABEL)
+        ax.set_title(gr.title, fontsize=PANEL)
         cb = fig.colorbar(im, ax=ax, fraction=0.05, pad=0.02)
-        cb.ax.tick_params(labelsize=7)
+        cb.ax.tick_params(labelsize=SMALL)
         if spec.colorbar:
-            cb.set_label(spec.colorbar, fontsize=7.5)
-    fig.suptitle(spec.title, fontsize=11)
-    fig.tight_layout()
+            cb.set_label(spec.colorbar, fontsize=SMALL)
+    fig.suptitle(spec.title, fontsize=TITLE)
     return fig
 
 
 def _scatter(spec: ScatterFigure, plt):
-    fig, ax = plt.subplots(figsize=(5.6, 4.4))
+    fig, ax = plt.subplots(figsize=(6.2, 4.8), layout="constrained")
     allv = []
     for i, ser in enumerate(spec.series):
         color = ser.color or _COLORS[i % len(_COLORS)]
@@ -281,19 +353,21 @@ def _scatter(spec: ScatterFigure, plt):
         both = np.concatenate(allv)
         top = float(np.nanmax(both)) if both.size else 1.0
         ax.plot([0, top], [0, top], color="0.5", ls="--", lw=0.9, label="y = x")
-    ax.set_xlabel(spec.xlabel)
-    ax.set_ylabel(spec.ylabel)
+    ax.set_xlabel(spec.xlabel, fontsize=LABEL)
+    ax.set_ylabel(spec.ylabel, fontsize=LABEL)
+    ax.tick_params(labelsize=SMALL)
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(spec.title, fontsize=11)
-    fig.tight_layout()
+    ax.legend(fontsize=SMALL)
+    ax.set_title(spec.title, fontsize=TITLE)
     return fig
 
 
 def draw(spec, path: str | Path) -> Path:
-    """Draw a figure spec to a PNG at ``path`` (atomically); return the path."""
+    """Draw a figure spec to a PNG at ``path`` (atomically, :data:`DPI`); return the path."""
+    if isinstance(spec, ImageFigure):
+        return spec.render(Path(path), spec.title)
     plt = _plt()
     kinds = {
         CurveFigure: _curves,
@@ -305,4 +379,4 @@ def draw(spec, path: str | Path) -> Path:
         make = kinds[type(spec)]
     except KeyError:
         raise TypeError(f"no renderer for {type(spec).__name__}") from None
-    return save_figure(make(spec, plt), path, dpi=90)
+    return save_figure(make(spec, plt), path, dpi=DPI)

@@ -1,65 +1,48 @@
 """The reproduction report as one HTML page (figures linked as PNG files beside it).
 
 The page needs no network and no script: open ``report.html`` in a browser from the run folder.
+From the top: a banner (e.g. synthetic data), the title, where the numbers came from, the table
+of contents, the verdict (which tables reproduce and where the ANM stands against the
+baselines), how to read the tables, then each section: every table with its notes, findings and
+figures beside it, the section's other figures, and what differs from the paper and why.
+Element ids are unique: ``sec-<name>`` for a section, the table's id, ``fig-<id>`` for a figure.
 """
 
 from __future__ import annotations
 
 import html
-import re
+from collections import Counter
 
-from anmrehab.report.tables import display_frame
+from anmrehab.report.html_parts import (
+    CSS,
+    contents,
+    figure_html,
+    inline,
+    table_block,
+    verdict_block,
+)
 
-__all__ = ["inline", "render_html", "table_html"]
-
-_CSS = """
-body { font-family: system-ui, -apple-system, 'Segoe UI', sans-serif; max-width: 1250px;
-       margin: 2em auto; padding: 0 1em; color: #222; line-height: 1.45; }
-h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
-h3 { font-size: 1.05em; margin-top: 1.5em; }
-table { border-collapse: collapse; font-size: 0.8em; margin: 0.6em 0 1em; }
-th, td { border: 1px solid #d0d0d0; padding: 3px 6px; }
-th { background: #f2f2f2; position: sticky; top: 0; }
-td.num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-nums; }
-td.paper, th.paper { background: #fbf6e9; }
-figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #eee; }
-figcaption { font-size: 0.85em; color: #555; }
-.scroll { overflow-x: auto; } code { background: #f4f4f4; padding: 0 3px; }
-ul.notes { font-size: 0.9em; color: #333; }
-"""
+__all__ = ["inline", "render_html", "split_figures"]
 
 
-def inline(text: str) -> str:
-    """Escape ``text`` and turn Markdown ``code``, **bold** and *italic* into HTML."""
-    t = html.escape(str(text))
-    t = re.sub(r"`([^`]+)`", r"<code>\1</code>", t)
-    t = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", t)
-    t = re.sub(r"(?<![*\w])\*([^*]+)\*(?!\w)", r"<i>\1</i>", t)
-    return t
+def split_figures(section) -> tuple[dict[str, list], list]:
+    """A section's figures: those that belong beside a table (by table id), and the rest."""
+    tables = {t.id for t in section.tables}
+    beside: dict[str, list] = {}
+    rest = []
+    for f in section.figures:
+        target = getattr(f, "table", None)
+        if target in tables:
+            beside.setdefault(target, []).append(f)
+        else:
+            rest.append(f)
+    return beside, rest
 
 
-def table_html(table) -> str:
-    """One result table as an HTML table; the paper's columns are shaded."""
-    df = display_frame(table)
-    nkeys = len(table.keys)
-    head = "".join(
-        f'<th class="{"paper" if h.endswith("(paper)") else ""}">{html.escape(h)}</th>'
-        for h in df.columns
-    )
-    rows = []
-    for _, r in df.iterrows():
-        cells = []
-        for i, (h, v) in enumerate(zip(df.columns, r, strict=True)):
-            cls = [] if i < nkeys else ["num"]
-            if h.endswith("(paper)"):
-                cls.append("paper")
-            cells.append(f'<td class="{" ".join(cls)}">{html.escape(str(v))}</td>')
-        rows.append("<tr>" + "".join(cells) + "</tr>")
-    body = "\n".join(rows)
-    return (
-        f'<div class="scroll"><table><thead><tr>{head}</tr></thead>\n'
-        f"<tbody>{body}</tbody></table></div>"
-    )
+def _check_ids(ids: list[str]) -> None:
+    dup = [i for i, n in Counter(ids).items() if n > 1]
+    if dup:
+        raise ValueError(f"report page: element id(s) used twice: {', '.join(dup)}")
 
 
 def render_html(
@@ -70,43 +53,53 @@ def render_html(
     header: list[str],
     reading: list[str],
     banner: str | None = None,
+    verdict_note: str = "",
+    figure_sizes: dict | None = None,
 ) -> str:
     """The whole report as an HTML page (``header``, ``reading`` and ``banner`` as for
-    :func:`anmrehab.report.markdown.render_markdown`)."""
+    :func:`anmrehab.report.markdown.render_markdown`; ``figure_sizes``: figure id → CSS px)."""
+    sizes = figure_sizes or {}
     parts = [
-        f"<!doctype html><html lang='en'><head><meta charset='utf-8'>"
-        f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>",
-        f"<h1>{html.escape(title)}</h1>",
+        "<!doctype html><html lang='en'><head><meta charset='utf-8'>"
+        "<meta name='viewport' content='width=device-width, initial-scale=1'>"
+        f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>",
     ]
     if banner:
-        parts.append(f"<p style='color:#b00000'><b>{html.escape(banner)}</b></p>")
-    parts.append("<ul>")
-    parts += [f"<li>{inline(x[2:])}</li>" for x in header]
-    parts.append("</ul>")
+        parts.append(f"<div class='banner'>{html.escape(banner)}</div>")
+    parts.append(f"<h1>{html.escape(title)}</h1>")
+    parts.append("<ul>" + "".join(f"<li>{inline(x[2:])}</li>" for x in header) + "</ul>")
+    verdict = verdict_block(sections, verdict_note)
+    parts += contents(sections, verdict=bool(verdict), reading=bool(reading))
+    parts += verdict
+    ids = ["contents", *(["verdict"] if verdict else [])]
+    if any("id='standing'" in v for v in verdict):
+        ids.append("standing")
     if reading:  # an empty list leaves the section out
-        parts += ["<h2>How to read the tables</h2>", "<ul>"]
+        parts += ["<h2 id='reading'>How to read the tables</h2>", "<ul>"]
         parts += [f"<li>{inline(x)}</li>" for x in reading] + ["</ul>"]
+        ids.append("reading")
     for sec in sections:
+        beside, rest = split_figures(sec)
+        ids.append(f"sec-{sec.name}")
         parts += [
-            f"<h2 id='{html.escape(sec.name)}'>{inline(sec.title)}</h2>",
+            f"<section id='sec-{html.escape(sec.name)}'><h2>{inline(sec.title)}</h2>",
             f"<p>{inline(sec.description)}</p>",
         ]
         for t in sec.tables:
-            parts += [f"<h3 id='{t.id}'>{inline(t.title)}</h3>", table_html(t)]
-            if t.notes:
-                parts += ["<ul class='notes'>"] + [f"<li>{inline(n)}</li>" for n in t.notes]
-                parts.append("</ul>")
-            if t.findings:
-                parts += ["<p><b>Findings</b></p><ul>"]
-                parts += [f"<li>{inline(f)}</li>" for f in t.findings] + ["</ul>"]
-        for f in sec.figures:
-            cap = f"<figcaption>{inline(f.caption)}</figcaption>" if f.caption else ""
+            ids.append(t.id)
+            ids += [f"fig-{f.id}" for f in beside.get(t.id, [])]
+            parts += table_block(t, beside.get(t.id, []), sizes)
+        if rest:
+            ids += [f"fig-{f.id}" for f in rest]
             parts.append(
-                f"<figure><img src='{html.escape(f.id)}.png' "
-                f"alt='{html.escape(f.title)}'>{cap}</figure>"
+                "<div class='figs'>"
+                + "".join(figure_html(f, sizes.get(f.id)) for f in rest)
+                + "</div>"
             )
         if sec.discussion:
             parts += ["<h3>What differs and why</h3><ul>"]
             parts += [f"<li>{inline(d)}</li>" for d in sec.discussion] + ["</ul>"]
+        parts.append("</section>")
+    _check_ids(ids)
     parts.append("</body></html>\n")
     return "\n".join(parts)

@@ -20,7 +20,7 @@ def _plt():
     return plt
 
 
-def save_figure(fig, path, dpi: int = 110) -> Path:
+def save_figure(fig, path, dpi: int = 150) -> Path:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     _plt().close(fig)

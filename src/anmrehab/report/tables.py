@@ -7,6 +7,18 @@ naming convention for a measure ``m`` in ``summary``: ``m`` is the median across
 ``m_q25``/``m_q75`` the quartiles, ``m_min``/``m_max`` the range, and ``paper_m`` (or any
 column named by :attr:`Column.paper`) the paper's value.
 
+How a table is shown:
+
+- **headline and detail.** A column marked ``detail`` is left out of the headline table (the
+  one a report page shows in full at 1280 px); the page shows it in a detail table below, and
+  every column is in the CSV. The columns a table's findings quote stay in the headline.
+- **units a reader can use.** A column marked ``dtw`` holds a raw DTW (Eq. 3) of a path against
+  the row's target. Beside it the report gives its ratio to the row's best-constant DTW (the
+  summary column :attr:`Table.constant`) and the DTW per point in cm (the DTW divided by
+  :attr:`Table.points`, the points of a trajectory, in metres × 100): a DTW of 30 over 50
+  points is 60 cm a point, summed over x, y and z, not a 30 m error.
+- a missing value is shown as ``—``; cells listed in :attr:`Table.marks` are shown in bold.
+
 This module knows nothing of how a table was computed.
 """
 
@@ -21,8 +33,24 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.atomic import atomic_write_text
+from anmrehab.report.verdict import Verdict
 
-__all__ = ["Column", "Table", "format_cell", "to_csv", "to_markdown", "write_table"]
+__all__ = [
+    "MISSING",
+    "Cell",
+    "Column",
+    "Header",
+    "Table",
+    "display_cells",
+    "display_frame",
+    "format_cell",
+    "to_csv",
+    "to_markdown",
+    "write_table",
+]
+
+#: How a missing value is shown.
+MISSING = "—"
 
 
 @dataclass(frozen=True)
@@ -36,6 +64,13 @@ class Column:
     spread: bool = True  # show [q25–q75] after the median
     suffix: str = ""  # e.g. " %"
     paper_header: str | None = None  # header of the paper's column (default: ``header``)
+    detail: bool = False  # shown in the detail table, not the headline
+    dtw: bool = False  # a raw DTW against the row's target: ratio and cm per point beside it
+    paper_detail: bool | None = None  # where the paper's column goes (default: as ``detail``)
+
+    @property
+    def paper_in_detail(self) -> bool:
+        return self.detail if self.paper_detail is None else self.paper_detail
 
 
 @dataclass
@@ -51,7 +86,40 @@ class Table:
     columns: list[Column]
     paper_tables: tuple[str, ...] = ()
     notes: list[str] = field(default_factory=list)  # how to read it, what differs and why
-    findings: list[str] = field(default_factory=list)  # computed one-line comparisons
+    findings: list[str] = field(default_factory=list)  # computed comparisons, as sentences
+    constant: str | None = None  # summary column: the row's best-constant DTW (``dtw`` columns)
+    points: int | None = None  # points of a trajectory (the DTW per point)
+    verdict: Verdict | None = None  # does it reproduce the paper's table?
+    standing: list[str] = field(default_factory=list)  # the ANM against the baselines
+    marks: frozenset = frozenset()  # (row position, summary column) cells shown in bold
+
+
+@dataclass(frozen=True)
+class Header:
+    text: str
+    paper: bool = False
+    key: bool = False
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One shown cell: the value, its spread, and (for a DTW) its ratio and cm per point."""
+
+    text: str
+    spread: str = ""
+    extra: tuple[str, ...] = ()
+    paper: bool = False
+    key: bool = False
+    bold: bool = False
+
+    def flat(self) -> str:
+        """The cell as one line: ``value [spread] · extra``."""
+        out = self.text
+        if self.spread:
+            out += f" [{self.spread}]"
+        if self.extra:
+            out += " · " + " · ".join(self.extra)
+        return out
 
 
 def format_cell(value, fmt: str = ".2f", suffix: str = "") -> str:
@@ -68,37 +136,96 @@ def format_cell(value, fmt: str = ".2f", suffix: str = "") -> str:
     return f"{v:{fmt}}{suffix}".replace("-", "−")
 
 
-def _ours(row: pd.Series, col: Column) -> str:
+def _number(v) -> float:
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        return math.nan
+    return x
+
+
+def _dtw_extra(table: Table, row: pd.Series, col: Column, value) -> tuple[str, ...]:
+    """``("0.23× b.c.", "14.1 cm/pt")`` for a DTW cell (what can be computed of it)."""
+    v = _number(value)
+    if not col.dtw or not math.isfinite(v):
+        return ()
+    bits = []
+    if table.constant and col.ours != table.constant and table.constant in row.index:
+        bc = _number(row[table.constant])
+        if math.isfinite(bc) and bc > 0:
+            bits.append(f"{v / bc:.2f}× b.c.")
+    if table.points:
+        bits.append(f"{100 * v / table.points:.1f} cm/pt")
+    return tuple(bits)
+
+
+def _ours(table: Table, pos: int, row: pd.Series, col: Column) -> Cell:
+    bold = (pos, col.ours) in table.marks
     if col.ours is None or col.ours not in row.index:
-        return ""
+        return Cell(MISSING, bold=bold)
     med = format_cell(row[col.ours], col.fmt, col.suffix)
+    if not med:
+        return Cell(MISSING)
+    spread = ""
     lo, hi = f"{col.ours}_q25", f"{col.ours}_q75"
-    if not col.spread or not med or lo not in row.index or hi not in row.index:
-        return med
-    a, b = format_cell(row[lo], col.fmt), format_cell(row[hi], col.fmt)
-    if not a or not b or a == b == format_cell(row[col.ours], col.fmt):
-        return med
-    return f"{med} [{a}–{b}]"
+    if col.spread and lo in row.index and hi in row.index:
+        a, b = format_cell(row[lo], col.fmt), format_cell(row[hi], col.fmt)
+        if a and b and not a == b == format_cell(row[col.ours], col.fmt):
+            spread = f"{a}–{b}"
+    return Cell(med, spread, _dtw_extra(table, row, col, row[col.ours]), bold=bold)
 
 
-def display_frame(table: Table) -> pd.DataFrame:
-    """The table as strings, ready for Markdown or HTML: keys, then ours / paper per column."""
-    headers = list(table.key_headers)
+def _parts(table: Table, part: str) -> list[tuple[Column, str]]:
+    """``(column, "ours" | "paper")`` shown in ``part``: "all", "headline" or "detail"."""
+    out = []
     for col in table.columns:
-        if col.ours is not None:
-            headers.append(col.header)
-        if col.paper is not None:
-            headers.append(f"{col.paper_header or col.header} (paper)")
+        for side, present, detail in (
+            ("ours", col.ours is not None, col.detail),
+            ("paper", col.paper is not None, col.paper_in_detail),
+        ):
+            if present and (part == "all" or (part == "detail") == detail):
+                out.append((col, side))
+    return out
+
+
+def has_detail(table: Table) -> bool:
+    """Whether some column of ``table`` is shown in its detail table only."""
+    return bool(_parts(table, "detail"))
+
+
+def display_cells(table: Table, part: str = "all") -> tuple[list[Header], list[list[Cell]]]:
+    """The headers and cells of ``part`` ("all", "headline" or "detail"): keys first, then
+    ours / the paper's per column."""
+    shown = _parts(table, part)
+    headers = [Header(h, key=True) for h in table.key_headers]
+    for col, side in shown:
+        if side == "ours":
+            headers.append(Header(col.header))
+        else:
+            headers.append(Header(f"{col.paper_header or col.header} (paper)", paper=True))
     rows = []
-    for _, r in table.summary.iterrows():
-        cells = [format_cell(r[k], "") if not isinstance(r[k], str) else r[k] for k in table.keys]
-        for col in table.columns:
-            if col.ours is not None:
-                cells.append(_ours(r, col))
-            if col.paper is not None:
-                cells.append(format_cell(r.get(col.paper), col.fmt, col.suffix))
+    for pos, (_, r) in enumerate(table.summary.iterrows()):
+        cells = []
+        for k in table.keys:
+            v = r[k]
+            text = v if isinstance(v, str) else format_cell(v, "")
+            cells.append(Cell(text or MISSING, key=True))
+        for col, side in shown:
+            if side == "ours":
+                cells.append(_ours(table, pos, r, col))
+            else:
+                text = format_cell(r.get(col.paper), col.fmt, col.suffix)
+                bold = (pos, col.paper) in table.marks
+                cells.append(Cell(text or MISSING, paper=True, bold=bold and bool(text)))
         rows.append(cells)
-    return pd.DataFrame(rows, columns=headers)
+    return headers, rows
+
+
+def display_frame(table: Table, part: str = "all") -> pd.DataFrame:
+    """The table as strings (value and spread, no extras): keys, then ours / paper per column."""
+    headers, rows = display_cells(table, part)
+    data = [[(c.text + (f" [{c.spread}]" if c.spread else "")) for c in r] for r in rows]
+    return pd.DataFrame(data, columns=[h.text for h in headers])
 
 
 def _md_escape(text: str) -> str:
@@ -106,19 +233,16 @@ def _md_escape(text: str) -> str:
 
 
 def to_markdown(table: Table, *, heading: bool = True) -> str:
-    """The table as a GitHub Markdown table, with its title, notes and findings."""
-    df = display_frame(table)
+    """The table as a GitHub Markdown table (every column), with its title and notes."""
+    headers, rows = display_cells(table)
     out = []
     if heading:
         out += [f"### {table.title}", ""]
-    out.append("| " + " | ".join(_md_escape(h) for h in df.columns) + " |")
-    out.append(
-        "|"
-        + "|".join("---" if i < len(table.keys) else "---:" for i in range(len(df.columns)))
-        + "|"
-    )
-    for _, r in df.iterrows():
-        out.append("| " + " | ".join(_md_escape(v) for v in r) + " |")
+    out.append("| " + " | ".join(_md_escape(h.text) for h in headers) + " |")
+    out.append("|" + "|".join("---" if h.key else "---:" for h in headers) + "|")
+    for r in rows:
+        cells = [(f"**{c.flat()}**" if c.bold else c.flat()) for c in r]
+        out.append("| " + " | ".join(_md_escape(v) for v in cells) + " |")
     out.append("")
     for note in table.notes:
         out += [f"- {note}"]

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.anm import ANMParams
+from anmrehab.data.trsp import N_POINTS as TRSP_POINTS
 from anmrehab.experiments import world
 from anmrehab.experiments.common import spread
 from anmrehab.experiments.framework.history import at_cycle, stage_history
@@ -30,6 +31,7 @@ __all__ = [
     "leg_at",
     "leg_history",
     "per_learner_table",
+    "points",
     "quant",
     "ratio",
 ]
@@ -63,6 +65,11 @@ class Comparison:
     per_cycle: int
     pairs: list[dict] = field(default_factory=list)
     data: dict = field(default_factory=dict)
+
+
+def points(suite: str) -> int:
+    """Points of a trajectory in ``suite`` (a DTW over them is its DTW per point)."""
+    return world.N_POINTS if suite == "world" else TRSP_POINTS
 
 
 def learner_options(name: str, params: ANMParams) -> dict:

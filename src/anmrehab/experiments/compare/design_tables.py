@@ -78,9 +78,10 @@ def transfer_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataFram
     findings = []
     for _, r in summ.iterrows():
         findings.append(
-            f"{r['label']}: warm beats cold at {n_t:,} evaluations in {r['warm_wins']} "
-            f"(target, seed) pairs and cold at {n_s:,} in {r['warm_wins_total']}; median "
-            f"warm {r['warm_c']:.3f}×, cold {r['cold_c']:.3f}× the best constant."
+            f"For {r['label']}, a warm start ends lower than a cold one at {n_t:,} evaluations "
+            f"in {r['warm_wins']} (target, seed) pairs, and lower than a cold one at {n_s:,} in "
+            f"{r['warm_wins_total']}; the median warm DTW is {r['warm_c']:.3f} times the best "
+            f"constant's, the cold {r['cold_c']:.3f}."
         )
     t = per_learner_table(
         "compare_transfer",
@@ -150,8 +151,9 @@ def progressive_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataF
     summ["evals"] = [int(g.get_group(n)["evals_direct"].median()) for n in summ["learner"]]
     summ.insert(1, "label", [LABELS[n] for n in summ["learner"]])
     findings = [
-        f"{r['label']}: progressive ends lower than direct in {r['wins']} (pair, seed) "
-        f"runs; median {r['progressive_c']:.3f}× against {r['direct_c']:.3f}× the best constant."
+        f"For {r['label']}, progressive learning ends lower than direct in {r['wins']} "
+        f"(pair, seed) runs; the median DTW is {r['progressive_c']:.3f} times the best "
+        f"constant's against {r['direct_c']:.3f} for direct."
         for _, r in summ.iterrows()
     ]
     pairs = ", ".join(x["name"] for x in p.context.pairs)

@@ -8,7 +8,7 @@ import pandas as pd
 
 from anmrehab.experiments import world
 from anmrehab.experiments.common import record_of, spread
-from anmrehab.experiments.compare.common import COLORS, LABELS, LEARNERS, leg_history
+from anmrehab.experiments.compare.common import COLORS, LABELS, LEARNERS, leg_history, points
 from anmrehab.experiments.framework.plan import RunPlan
 from anmrehab.report.figures import Band, BarFigure, BarSeries, CurveFigure, Panel
 
@@ -58,22 +58,26 @@ def world_curves(p: RunPlan, records: dict, wf: pd.DataFrame) -> list[CurveFigur
             ncols=1,
             xlabel="fitness evaluations",
             ylabel="best DTW / best constant",
-            panel_size=(6.0, 3.6),
+            panel_size=(6.4, 3.8),
             caption="Median and inter-quartile band over every (task, seed).",
+            table=f"compare_{p.context.suite}_summary",
         ),
         CurveFigure(
             f"compare_{p.context.suite}_curves",
             "Best DTW against fitness evaluations, per task (median and IQR over seeds)",
             panels,
-            ncols=5 if len(panels) > 8 else 4,
+            ncols=4,
             xlabel="fitness evaluations",
+            ylabel="best DTW per point, cm",
             caption="Dashed: the best-constant DTW (and the inverse-kinematics floor where it "
-            "is above zero).",
+            "is above zero). DTW per point, cm.",
+            table=f"compare_{p.context.suite}_tasks",
+            y_factor=100 / points(p.context.suite),
         ),
     ]
 
 
-def learner_bars(fig_id, title, frame, cols, labels, colors) -> BarFigure:
+def learner_bars(fig_id, title, frame, cols, labels, colors, table=None) -> BarFigure:
     series = []
     for c, lab, col in zip(cols, labels, colors, strict=True):
         med, lo, hi = [], [], []
@@ -91,4 +95,5 @@ def learner_bars(fig_id, title, frame, cols, labels, colors) -> BarFigure:
         ylabel="DTW / best constant",
         markers=[(np.ones(len(LEARNERS)), "best constant")],
         caption="Median with IQR whiskers over (task, seed).",
+        table=table,
     )

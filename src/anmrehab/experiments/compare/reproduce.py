@@ -22,7 +22,13 @@ from anmrehab.experiments.compare.specs import (
 from anmrehab.experiments.framework.plan import RunPlan, seed_list
 from anmrehab.experiments.framework.run import Outcome, run_plan
 from anmrehab.experiments.framework.store import run_specs
-from anmrehab.report.document import Report
+from anmrehab.experiments.toronto.data import banner as synthetic_banner
+from anmrehab.report.document import (
+    Report,
+    machine_line,
+    plural,
+    runs_line,
+)
 from anmrehab.report.document import write_report as write_document
 
 __all__ = ["COMMAND", "compare", "header_lines", "plan", "run", "write_report"]
@@ -85,14 +91,14 @@ def run(p: RunPlan, executor, progress=None) -> dict[str, dict]:
 def header_lines(manifest: dict) -> list[str]:
     st = manifest.get("settings", {})
     sc = st.get("scale", {})
-    m = manifest.get("machine", {})
     inv = manifest.get("invocations", [{}])[-1]
     seeds = st.get("seeds", [])
     per = st.get("evals_per_cycle", 8)
     data = st.get("data", {})
     lines = [
         f"- anmrehab {st.get('anmrehab_version', '?')}, suite **{st.get('suite', '?')}**, "
-        f"scale **{sc.get('name', '?')}** ({sc.get('description', '')}), {len(seeds)} seeds.",
+        f"scale **{sc.get('name', '?')}** ({sc.get('description', '')}), "
+        f"{plural(len(seeds), 'seed')}.",
         f"- Command: `anmrehab compare --suite {st.get('suite', '?')} --scale "
         f"{sc.get('name', '?')} --seeds {len(seeds)} --out DIR`; executor: "
         f"{inv.get('executor', '?')}.",
@@ -109,9 +115,8 @@ def header_lines(manifest: dict) -> list[str]:
         f"- Data: {data.get('source', '?')}"
         + (" (**synthetic**: not the real TRSP data)" if data.get("synthetic") else "")
         + ".",
-        f"- Machine: {m.get('cpu', '?')}, {m.get('cores', '?')} cores; wall time "
-        f"{manifest.get('wall_time_s', '?')} s, run time summed over runs "
-        f"{manifest.get('run_time_s', '?')} s ({manifest.get('runs_total', '?')} runs).",
+        machine_line(manifest),
+        runs_line(manifest, "fitness evaluations", units="evals"),
         f"- ANM parameters digest `{st.get('params_digest', '?')}`"
         + (
             "; overrides: " + ", ".join(f"`{k}={v}`" for k, v in sc["overrides"].items())
@@ -123,13 +128,39 @@ def header_lines(manifest: dict) -> list[str]:
     return lines
 
 
-def write_report(out, sections, manifest: dict, *, figures: bool = True) -> list[Path]:
-    """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``compare.md`` and
-    ``compare.html`` to ``out``."""
+#: How to read the comparison's tables.
+READING = [
+    "The median and its inter-quartile range (IQR, under it) over every (task, seed), or over "
+    "seeds where a table says so.",
+    "DTW (Eq. 3) sums the per-axis DTWs of the trajectory's x, y and z over the whole path, in "
+    "metres, so it grows with the number of points. Beside a raw DTW: its ratio to the "
+    "target's best-constant DTW (× b.c.; below 1 beats a flat line) and the DTW per point in "
+    "cm (cm/pt: the DTW divided by the trajectory's points).",
+    "Budgets are fitness evaluations: every learner gets the same number (8 per ANM cycle).",
+]
+
+
+def _flag(manifest: dict) -> str | None:
+    data = manifest.get("settings", {}).get("data", {})
+    info = {k: data[k] for k in ("seed", "profile") if k in data}
+    return synthetic_banner({"synthetic": data.get("synthetic"), "synthetic_info": info})
+
+
+def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=None) -> list[Path]:
+    """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``compare.md``,
+    ``compare.html`` and ``compare_verdict.json`` to ``out``; from synthetic data every file
+    says so."""
     suite = manifest.get("settings", {}).get("suite", "?")
     title = f"Baselines: the ANM against random search, a plain GA and CMA-ES ({suite})"
-    report = Report(title=title, header=header_lines, reading=[], stem="compare")
-    return write_document(out, sections, manifest, report, figures=figures)
+    report = Report(
+        title=title,
+        header=header_lines,
+        reading=READING,
+        stem="compare",
+        banner=_flag,
+        verdict_note="",
+    )
+    return write_document(out, sections, manifest, report, figures=figures, finish=finish)
 
 
 def compare(

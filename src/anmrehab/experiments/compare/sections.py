@@ -53,6 +53,7 @@ def results(p: RunPlan, records: dict) -> list[ExperimentResult]:
                             ["cold_c", "warm_c", "cold_total_c"],
                             ["cold", "warm (from the 4-DOF state)", "cold, equal total"],
                             ["#1f77b4", "#d62728", "#7f7f7f"],
+                            table=t.id,
                         )
                     ],
                 )
@@ -73,6 +74,7 @@ def results(p: RunPlan, records: dict) -> list[ExperimentResult]:
                         ["direct_c", "progressive_c"],
                         ["direct", f"progressive ({K_INTERMEDIATE + 1} stages)"],
                         ["#1f77b4", "#d62728"],
+                        table=t.id,
                     )
                 ],
             )

@@ -17,6 +17,7 @@ from anmrehab.experiments.compare.common import (
     fmt_wins,
     leg_at,
     per_learner_table,
+    points,
     quant,
     ratio,
 )
@@ -94,6 +95,7 @@ def world_tables(p: RunPlan, records: dict) -> tuple[list[Table], pd.DataFrame]:
     summ["evals"] = [int(g.get_group(n)["n_evals"].median()) for n in summ["learner"]]
     summ["anm_seed_wins"] = [_seed_wins(wf, n) for n in summ["learner"]]
     summ.insert(1, "label", [LABELS[n] for n in summ["learner"]])
+    n_pts = points(p.context.suite)
     head = per_learner_table(
         f"compare_{p.context.suite}_summary",
         f"Final DTW after {budget:,} fitness evaluations, every learner ({len(p.seeds)} seeds)",
@@ -101,7 +103,7 @@ def world_tables(p: RunPlan, records: dict) -> tuple[list[Table], pd.DataFrame]:
         wf,
         [
             EVALS,
-            Column("final DTW", "final", fmt=".3f"),
+            Column("final DTW", "final", fmt=".3f", dtw=True),
             Column("final / best constant", "final_over_constant", fmt=".3f"),
             Column("ANM / this (per task and seed)", "anm_over_learner", fmt=".2f"),
             Column("ANM lower (task × seed)", "anm_wins", fmt="", spread=False),
@@ -109,13 +111,17 @@ def world_tables(p: RunPlan, records: dict) -> tuple[list[Table], pd.DataFrame]:
             Column("wall time per run, s", "wall_s", fmt=".3f"),
         ],
         notes=[
-            "Median [q25–q75] over every (task, seed); 'ANM / this' > 1 means the ANM ends "
+            "The median and its IQR over every (task, seed); 'ANM / this' > 1 means the ANM ends "
             "higher (worse) than this learner. 'ANM lower (seeds)': seeds whose median over "
             "tasks of final / best constant is lower for the ANM.",
             "Bounds (inverse kinematics, identity, best constant, target) read the target and "
             "make one evaluation; they are floors and checks, not learners.",
+            "Final DTW pools tasks of different lengths of path; its cm/pt is the median DTW "
+            "over the points of a trajectory.",
         ],
-        findings=_world_findings(wf),
+        findings=_world_findings(wf, n_pts),
+        points=n_pts,
+        standing=_standing(wf),
     )
     # per task: the median final DTW of every learner
     per = quant(wf, ["task", "learner"], ["final"])
@@ -135,11 +141,13 @@ def world_tables(p: RunPlan, records: dict) -> tuple[list[Table], pd.DataFrame]:
         keys, headers = ["movement"], ["target"]
     else:
         keys, headers = ["task"], ["pair"]
-    cols = [Column("best constant", "best_constant", fmt=".2f", spread=False)]
-    cols += [Column(LABELS[n], n, fmt=".2f") for n in names if n not in ("constant", "target")]
+    cols = [Column("best constant", "best_constant", fmt=".2f", spread=False, dtw=True)]
+    cols += [
+        Column(LABELS[n], n, fmt=".2f", dtw=True) for n in names if n not in ("constant", "target")
+    ]
     per_task = Table(
         f"compare_{p.context.suite}_tasks",
-        f"Final DTW per task after {budget:,} evaluations (median [IQR] over seeds)",
+        f"Final DTW per task after {budget:,} evaluations (median and IQR over seeds)",
         keys,
         headers,
         tab,
@@ -150,6 +158,8 @@ def world_tables(p: RunPlan, records: dict) -> tuple[list[Table], pd.DataFrame]:
             "Table 3 design); Toronto: the compensatory movement is the input, the normal one "
             "the target."
         ],
+        constant="best_constant",
+        points=n_pts,
     )
     budgets = _budget_table(p, records, wf)
     return [head] + ([budgets] if budgets is not None else []) + [per_task], wf
@@ -195,7 +205,7 @@ def _budget_table(p: RunPlan, records: dict, wf: pd.DataFrame) -> Table | None:
     summ.insert(1, "label", [LABELS[n] for n in summ["learner"]])
     return per_learner_table(
         f"compare_{p.context.suite}_budgets",
-        "Best DTW / best constant along the budget (median [IQR] over task and seed)",
+        "Best DTW / best constant along the budget (median and IQR over task and seed)",
         summ,
         per,
         [Column(f"{e:,} evals", f"e{e}", fmt=".3f") for e in evals],
@@ -216,23 +226,33 @@ def _seed_wins(wf: pd.DataFrame, name: str) -> str:
     return fmt_wins([per[("anm", s)] < per[(name, s)] for s in seeds])
 
 
-def _world_findings(wf: pd.DataFrame) -> list[str]:
-    out = []
+def _world_findings(wf: pd.DataFrame, n_pts: int) -> list[str]:
     anm = wf[wf.learner == "anm"]
     if anm.empty:
-        return out
-    out.append(
-        f"ANM: median final DTW {anm['final'].median():.3f}, "
-        f"{anm['final_over_constant'].median():.3f}× the best constant."
-    )
+        return []
+    return [
+        f"The ANM ends at a median final DTW of {anm['final'].median():.3f} "
+        f"({100 * anm['final'].median() / n_pts:.1f} cm a point), "
+        f"{anm['final_over_constant'].median():.3f} times the best constant's.",
+        *[s[0].upper() + s[1:] for s in _standing(wf)],
+    ]
+
+
+def _standing(wf: pd.DataFrame) -> list[str]:
+    """Where the ANM stands against each learner and bound, as sentences."""
+    out = []
     for n in ("random", "ga", "cmaes", "ik", "identity"):
         x = wf[wf.learner == n]
-        if x.empty:
+        if x.empty or (wf.learner == "anm").sum() == 0:
             continue
-        ratio = x["anm_over_learner"].median()
-        how = f"; median ANM / {LABELS[n]} = {ratio:.2f}" if math.isfinite(ratio) else ""
+        r = x["anm_over_learner"].median()
+        how = (
+            f"; the ANM's final DTW is a median {r:.2f} times {LABELS[n]}'s"
+            if math.isfinite(r)
+            else ""
+        )
         out.append(
-            f"Against {LABELS[n]}: the ANM ends lower in {fmt_wins(x['anm_lower'])} "
+            f"against {LABELS[n]}, the ANM ends lower in {fmt_wins(x['anm_lower'])} "
             f"(task, seed) pairs{how}."
         )
     return out

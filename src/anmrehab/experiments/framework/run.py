@@ -2,7 +2,9 @@
 
 Open (or check and resume) the run folder, execute every run not yet recorded, turn the
 records into tables and figures, and finish the manifest; with ``report`` also write the
-report and finish the manifest again, so that its wall time covers the report too. Every
+report and finish the manifest again, so that its wall time covers the report too. The report
+gets a ``finish`` hook that finishes the manifest once its tables and figures are written and
+returns it, so that the wall time its pages print is the manifest's. Every
 entry point (``reproduce_world``, ``reproduce_toronto``, ``compare``) is this call with its
 experiment's plan, table builders and report.
 """
@@ -47,7 +49,9 @@ def run_plan(
     """Run ``plan`` through ``executor`` and tabulate it (see the module docstring).
 
     ``tabulate(plan, records)`` returns the sections (``ExperimentResult`` s);
-    ``report(out, sections, manifest)`` writes them and returns the files written.
+    ``report(out, sections, manifest, finish=hook)`` writes them and returns the files written;
+    ``hook()`` finishes the manifest and returns it (if the report calls it, its wall time is
+    final: the pages print the wall time the manifest keeps).
     ``progress(runs_done, runs_total, budget_done, budget_total)`` is called at the start and
     after each finished run.
     """
@@ -62,8 +66,20 @@ def run_plan(
     )
     written: list[Path] = []
     if report is not None:
-        written = report(plan.out, sections, manifest)
-        manifest = finish(
-            plan, manifest, records, wall_time_s=time.perf_counter() - t0, executed=executed
-        )
+        finished = []
+
+        def hook() -> dict:
+            finished.append(
+                finish(
+                    plan,
+                    manifest,
+                    records,
+                    wall_time_s=time.perf_counter() - t0,
+                    executed=executed,
+                )
+            )
+            return finished[-1]
+
+        written = report(plan.out, sections, manifest, finish=hook)
+        manifest = finished[-1] if finished else hook()
     return Outcome(plan, records, sections, manifest, executed, written)

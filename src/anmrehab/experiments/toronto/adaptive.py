@@ -27,12 +27,9 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.experiments.common import (
-    TRANSFER_MEASURES,
     ExperimentResult,
-    paper_frame,
     rate,
     record_of,
-    summarise,
     transfer_columns,
 )
 from anmrehab.experiments.framework.history import at_cycle
@@ -43,36 +40,26 @@ from anmrehab.experiments.toronto.adaptive_summary import (
     bounds_table,
     summary_table,
 )
+from anmrehab.experiments.toronto.adaptive_tables import member_table, rep_table
 from anmrehab.experiments.toronto.data import TorontoData
+from anmrehab.experiments.toronto.matching import dendrograms
 from anmrehab.experiments.toronto.runs import (
     ADAPTIVE,
     ADAPTIVE_TABLES,
     cartesian_spec,
     comp,
-    keys_as_text,
     norm,
     rep_key,
     stream,
-    win_counts,
 )
 from anmrehab.experiments.toronto.scales import TorontoScale
 from anmrehab.metrics import dtw
-from anmrehab.report.tables import Column, Table
 
 __all__ = ["EXPERIMENT", "PAPER_TABLES", "specs", "tables"]
 
 EXPERIMENT = ADAPTIVE
 #: (representatives' table, members' table) per task.
 PAPER_TABLES = ADAPTIVE_TABLES
-REP_MEASURES = [
-    "first",
-    "after",
-    "rate",
-    "after_over_constant",
-    "after_dataset_bounds",
-    "dataset_bounds_over_constant",
-]
-MEMBER_MEASURES = TRANSFER_MEASURES
 
 
 def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunSpec]:
@@ -185,123 +172,18 @@ def per_seed(records: dict, data: TorontoData, scale: TorontoScale, seeds: list[
     return pd.DataFrame(reps), pd.DataFrame(mems)
 
 
-def _paper(table: str, on: str) -> pd.DataFrame:
-    pf = paper_frame(table)
-    return pf.rename(
-        columns={
-            k: f"paper_{k}"
-            for k in ("cluster", "representative", "subject")
-            if k in pf.columns and k != on
-        }
-    )
-
-
 def tables(
     records: dict, data: TorontoData, scale: TorontoScale, seeds: list[int]
 ) -> ExperimentResult:
     n = scale.adaptive_cycles
     reps, mems = per_seed(records, data, scale, seeds)
-    out_tables, rep_rows, mem_rows = [], [], []
+    out_tables = []
     for task, (t_rep, t_mem) in PAPER_TABLES.items():
         if task not in data.tasks:
             continue
         td = data.tasks[task]
-        r = reps[reps["task"] == task] if not reps.empty else reps
-        summ = (
-            summarise(r, ["cluster", "representative"], REP_MEASURES)
-            if not r.empty
-            else pd.DataFrame(columns=["cluster", "representative"])
-        )
-        if not summ.empty:
-            g = r.groupby(["cluster", "representative"], sort=False)
-            summ["best_constant"] = g["best_constant"].first().values
-            summ["members"] = g["n_members"].first().values
-            win_counts(r, ["cluster", "representative"], ["task_bounds_wins"], summ)
-        summ = summ.merge(_paper(t_rep, "cluster"), on="cluster", how="outer")
-        summ = keys_as_text(summ, ["cluster", "representative", "paper_representative"])
-        rep_rows.append(summ.assign(task=task))
-        out_tables.append(
-            Table(
-                f"table{t_rep}",
-                f"Table {t_rep}: {td.movement} with the {_arm(td.side)} arm "
-                f"({task}), the representatives learning from scratch ({n} cycles)",
-                ["cluster", "representative", "paper_representative"],
-                ["cluster", "representative (ours)", "representative (paper)"],
-                summ,
-                r,
-                [
-                    Column("first DTW", "first", "paper_first", paper_header="First"),
-                    Column(f"DTW after {n} cycles", "after", "paper_after", paper_header="After"),
-                    Column("improvement rate, %", "rate", "paper_improvement_rate_pct", fmt=".1f"),
-                    Column("best-constant DTW", "best_constant", spread=False),
-                    Column("after / best constant", "after_over_constant"),
-                    Column("other members", "members", spread=False, fmt=".0f"),
-                ],
-                (t_rep,),
-                notes=_rep_notes(td, n),
-            )
-        )
-        mm = mems[mems["task"] == task] if not mems.empty else mems
-        msumm = (
-            summarise(mm, ["cluster", "representative", "subject"], MEMBER_MEASURES)
-            if not mm.empty
-            else pd.DataFrame(columns=["cluster", "representative", "subject"])
-        )
-        if not msumm.empty:
-            g = mm.groupby(["cluster", "representative", "subject"], sort=False)
-            msumm["best_constant"] = g["best_constant"].first().values
-            msumm["target_distance"] = g["target_distance"].first().values
-            win_counts(
-                mm,
-                ["cluster", "representative", "subject"],
-                ["wins_1", "wins_n", "wins_total"],
-                msumm,
-            )
-        msumm = msumm.merge(_paper(t_mem, "subject"), on="subject", how="outer")
-        msumm = keys_as_text(
-            msumm, ["cluster", "representative", "subject", "paper_cluster", "paper_representative"]
-        )
-        mem_rows.append(msumm.assign(task=task))
-        out_tables.append(
-            Table(
-                f"table{t_mem}",
-                f"Table {t_mem}: {task}, the other members with and without "
-                f"transfer learning (TL) from their representative",
-                ["cluster", "representative", "subject", "paper_cluster", "paper_representative"],
-                ["cluster", "from (ours)", "member", "paper cluster", "from (paper)"],
-                msumm,
-                mm,
-                [
-                    Column(
-                        "without TL, cycle 1",
-                        "without_1",
-                        "paper_without_tl_1",
-                        paper_header="Without TL",
-                    ),
-                    Column("carry-over DTW", "carry_over"),
-                    Column("with TL, cycle 1", "with_1", "paper_with_tl_1", paper_header="With TL"),
-                    Column(
-                        "rate at cycle 1, %",
-                        "rate_1",
-                        "paper_improvement_rate_1_pct",
-                        fmt=".1f",
-                        paper_header="Improvement Rate, %",
-                    ),
-                    Column(f"without TL, cycle {n}", "without_n"),
-                    Column(f"with TL, cycle {n}", "with_n"),
-                    Column(f"rate at cycle {n}, %", "rate_n", fmt=".1f"),
-                    Column(f"from scratch, cycle {2 * n}", "scratch_total"),
-                    Column("best-constant DTW", "best_constant", spread=False),
-                    Column("DTW(rep's target, member's)", "target_distance", spread=False),
-                    Column("TL wins at 1", "wins_1", spread=False, fmt=""),
-                    Column(f"TL wins at {n}", "wins_n", spread=False, fmt=""),
-                    Column(f"TL wins against {2 * n}", "wins_total", spread=False, fmt=""),
-                ],
-                (t_mem,),
-                notes=_member_notes(n),
-                findings=_member_findings(mm, msumm, n),
-            )
-        )
+        out_tables.append(rep_table(task, td, reps, t_rep, n, seeds))
+        out_tables.append(member_table(task, td, mems, t_mem, n, seeds))
     out_tables.insert(0, summary_table(reps, mems, n))
     out_tables.append(bounds_table(reps, data, n))
     what = (
@@ -311,7 +193,11 @@ def tables(
         f"and without the representative's state. {len(seeds)} seeds; bounds: "
         f"`{data.bounds_scope}`."
     )
-    figures = [adaptive_curves(records, data, scale, seeds), adaptive_bars(reps, mems)]
+    figures = [
+        adaptive_curves(records, data, scale, seeds),
+        adaptive_bars(reps, mems),
+        *dendrograms(data),
+    ]
     title = "Adaptive learning in rehabilitation (Tables 12–19)"
     return ExperimentResult(EXPERIMENT, title, what, out_tables, figures, DISCUSSION)
 
@@ -327,48 +213,3 @@ DISCUSSION = [
     "trajectory, so the spike trains are recomputed: the carry-over DTW shows how much of the "
     "learned movement survives the new input (the ANM's input is a time code, docs/model.md §4).",
 ]
-
-
-def _arm(side: str) -> str:
-    return "left" if side == "L" else "right"
-
-
-def _rep_notes(td, n: int) -> list[str]:
-    ex = f" Without an LnFwr trial, left out: {', '.join(td.excluded)}." if td.excluded else ""
-    return [
-        "Ours: median [q25–q75] across seeds. Rate: (first − after) / first × 100 (Eq. 4), "
-        "per seed, then the median.",
-        f"First: the DTW after the first cycle from scratch; after: after {n} cycles. DTWs "
-        "are metres summed over x, y, z (Eq. 3); the paper's units differ, so compare rates.",
-        "After / best constant below 1 means the ANM beats the best flat line "
-        "(docs/model.md §9)." + ex,
-    ]
-
-
-def _member_notes(n: int) -> list[str]:
-    return [
-        "Without TL: from scratch; with TL: from the representative's state after its "
-        f"{n} cycles. Carry-over DTW: the transferred elite on the member's task before any "
-        "cycle.",
-        f"From scratch, cycle {2 * n}: a run as long as the representative's and the member's "
-        "together; 'TL wins' counts the seeds where the transferred run is lower.",
-        "The paper's rows are joined by subject; its cluster and representative may differ "
-        "from ours.",
-    ]
-
-
-def _member_findings(mm: pd.DataFrame, summ: pd.DataFrame, n: int) -> list[str]:
-    if mm.empty:
-        return []
-    k = len(mm)
-    out = [
-        f"TL is lower at cycle 1 in {int(mm['wins_1'].sum())}/{k} (member, seed) pairs, at "
-        f"cycle {n} in {int(mm['wins_n'].sum())}/{k}, and against {2 * n} cycles from "
-        f"scratch in {int(mm['wins_total'].sum())}/{k}."
-    ]
-    paper = summ["paper_improvement_rate_1_pct"].dropna()
-    out.append(
-        f"Median rate at cycle 1: ours {mm['rate_1'].median():.1f} %, the paper's "
-        f"{paper.median():.1f} %; at cycle {n}: ours {mm['rate_n'].median():.1f} %."
-    )
-    return out

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from anmrehab.data.trsp import N_POINTS
 from anmrehab.experiments.common import band, paper_frame, record_of, summarise
 from anmrehab.experiments.framework.history import stage_history
 from anmrehab.experiments.toronto.data import TorontoData
@@ -76,7 +77,7 @@ def summary_table(reps: pd.DataFrame, mems: pd.DataFrame, n: int) -> Table:
         ],
         ("12", "13", "14", "15", "16", "17", "18", "19"),
         notes=[
-            "Ours: medians [q25–q75] over representatives (or members) and seeds; the "
+            "Ours: medians and IQRs over representatives (or members) and seeds; the "
             "paper's: the median of its rows of that table.",
             "Rate at cycle 1 compares the first-cycle DTW with TL against from scratch, as "
             "the paper's Tables 13, 15, 17 and 19 do (Eq. 4).",
@@ -90,9 +91,10 @@ def _summary_findings(mems: pd.DataFrame, n: int) -> list[str]:
         return []
     k = len(mems)
     return [
-        f"Over all tasks, TL is lower at cycle 1 in {int(mems['wins_1'].sum())}/{k} "
-        f"(member, seed) pairs, at cycle {n} in {int(mems['wins_n'].sum())}/{k}, and "
-        f"against {2 * n} cycles from scratch in {int(mems['wins_total'].sum())}/{k}."
+        f"Over all four movements and arms, transfer gives the lower DTW at cycle 1 in "
+        f"{int(mems['wins_1'].sum())} of {k} (member, seed) pairs, at cycle {n} in "
+        f"{int(mems['wins_n'].sum())}, and against {2 * n} cycles from scratch in "
+        f"{int(mems['wins_total'].sum())}."
     ]
 
 
@@ -122,9 +124,9 @@ def bounds_table(reps: pd.DataFrame, data: TorontoData, n: int) -> Table:
         summ,
         reps,
         [
-            Column("DTW, movement-and-arm bounds", "after"),
+            Column("DTW, movement-and-arm bounds", "after", dtw=True),
             Column("… / best constant", "after_over_constant"),
-            Column("DTW, whole-dataset bounds", "after_dataset_bounds"),
+            Column("DTW, whole-dataset bounds", "after_dataset_bounds", dtw=True),
             Column("… / best constant", "dataset_bounds_over_constant"),
             Column("movement-and-arm bounds lower", "task_bounds_wins", spread=False, fmt=""),
         ],
@@ -135,9 +137,10 @@ def bounds_table(reps: pd.DataFrame, data: TorontoData, n: int) -> Table:
             "axis's output levels (docs/model.md §5: Δ_max = 24 levels per axis).",
             f"Reproductions use `{data.bounds_scope}` bounds.",
         ],
+        points=N_POINTS,
         findings=[
-            f"Movement-and-arm bounds give the lower DTW in {wins}/{k} (representative, "
-            f"seed) pairs."
+            f"The movement-and-arm bounds give the lower DTW in {wins} of {k} "
+            f"(representative, seed) pairs."
         ]
         if k
         else [],
@@ -182,7 +185,10 @@ def adaptive_curves(records, data, scale, seeds) -> CurveFigure:
         panels,
         ncols=4,
         caption=f"Members from scratch are shown to cycle {2 * n} (as long as "
-        "representative and member together).",
+        "representative and member together). DTW per point, cm.",
+        ylabel="best DTW per point, cm",
+        table="toronto_adaptive_summary",
+        y_factor=100 / N_POINTS,
     )
 
 
@@ -223,4 +229,5 @@ def adaptive_bars(reps: pd.DataFrame, mems: pd.DataFrame) -> BarFigure:
         ylabel="improvement rate, %",
         caption="Ours: median and IQR over participants and seeds; the paper's: median of its "
         "rows.",
+        table="toronto_adaptive_summary",
     )

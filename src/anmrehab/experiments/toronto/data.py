@@ -1,6 +1,7 @@
 """What the Toronto experiments learn: per movement and arm, the learner's bounds, the
-clustering of the healthy participants' normal movements (Fig. 12), and every healthy
-participant's LnFwr compensatory and normal central trajectories.
+clustering of the healthy participants' normal movements (Fig. 12), every healthy
+participant's LnFwr compensatory and normal central trajectories, and the patients matched to
+the healthy LnFwr movements (Table 20, Fig. 13).
 
 The data comes from a TRSP folder, or (:func:`load_or_synthesize` without a path) from the
 synthetic stand-in written to a temporary folder; :func:`banner` is the line that says so.
@@ -21,6 +22,7 @@ from anmrehab.data.trsp import MOVEMENTS, SIDES, Dataset, TRSPWarning, centrals,
 from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import DatasetError, OptionError
 from anmrehab.rehab.clustering import ClusterResult, cluster_movement
+from anmrehab.rehab.matching import MatchResult, match_patients
 from anmrehab.rehab.plan import BOUNDS_SCOPES, learner_bounds
 
 __all__ = [
@@ -86,6 +88,7 @@ class TaskData:
     normal: dict[str, np.ndarray]  # healthy subject -> (30, 3) central normal movement
     compensatory: dict[str, np.ndarray]  # healthy subject -> (30, 3) central LnFwr movement
     excluded: list[str] = field(default_factory=list)  # clustered, but no LnFwr trial
+    match: MatchResult | None = None  # patients × healthy LnFwr (None: no patients)
 
     @property
     def task(self) -> str:
@@ -161,6 +164,10 @@ def prepare(
                         f"learning needs each representative's compensatory movement"
                     )
                 b = learner_bounds(dataset, mv, side, scope=bounds_scope)
+                try:
+                    match = match_patients(dataset, mv, side, compensation=COMPENSATION)
+                except DatasetError:  # no patients (or no healthy): nothing to match
+                    match = None
                 tasks[f"{mv}_{side}"] = TaskData(
                     mv,
                     side,
@@ -170,5 +177,6 @@ def prepare(
                     normal,
                     comp,
                     missing,
+                    match,
                 )
     return TorontoData(tasks, info, bounds_scope)

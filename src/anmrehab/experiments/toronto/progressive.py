@@ -27,6 +27,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from anmrehab.data.trsp import N_POINTS
 from anmrehab.experiments.common import ExperimentResult, paper_frame, rate, record_of
 from anmrehab.experiments.framework.history import at_cycle, stage_history
 from anmrehab.experiments.framework.spec import PREVIOUS, RunSpec, Stage
@@ -41,6 +42,7 @@ from anmrehab.experiments.toronto.progressive_extra import (
     rule,
     summary,
 )
+from anmrehab.experiments.toronto.progressive_reading import findings, standing, table_verdict
 from anmrehab.experiments.toronto.runs import (
     PROGRESSIVE,
     PROGRESSIVE_TABLES,
@@ -246,8 +248,9 @@ def tables(
     out = []
     keys = ["cluster", "representative", "paper_representative", "method"]
     headers = ["cluster", "representative (ours)", "representative (paper)", "learning"]
-    for task in progressive_tasks(data, scale):
-        for mode, t_paper in zip(("fixed", "until"), PAPER_TABLES[task], strict=True):
+    for mode_i, mode in enumerate(("fixed", "until")):  # the paper's order: 22, 23, 24, 25
+        for task in progressive_tasks(data, scale):
+            t_paper = PAPER_TABLES[task][mode_i]
             sel = (
                 ps[
                     (ps["task"] == task)
@@ -287,7 +290,11 @@ def tables(
                     columns(k, mode, n),
                     (t_paper,) if t_paper else (),
                     notes=notes(mode, n, scale),
-                    findings=_findings(sel, mode),
+                    findings=findings(sel, mode),
+                    constant="best_constant",
+                    points=N_POINTS,
+                    verdict=table_verdict(summ, mode, len(seeds)) if t_paper else None,
+                    standing=standing(sel, mode),
                 )
             )
     out.append(inputs_table(ps, scale))
@@ -302,9 +309,17 @@ def tables(
             f"seeds."
         ),
         tables=out,
-        figures=[progressive_curves(records, data, scale, seeds), progressive_bars(ps, scale)],
+        figures=[
+            progressive_curves(records, data, scale, seeds, beside=_last_paper_table(out)),
+            progressive_bars(ps, scale, data, beside=_last_paper_table(out)),
+        ],
         discussion=DISCUSSION,
     )
+
+
+def _last_paper_table(tables) -> str | None:
+    ids = [t.id for t in tables if t.paper_tables]
+    return ids[-1] if ids else None
 
 
 DISCUSSION = [
@@ -320,27 +335,3 @@ DISCUSSION = [
     "Wall times are of this machine, shared with other work; cycles are the reliable measure "
     "of effort (a cycle costs about the same in every run).",
 ]
-
-
-def _findings(sel: pd.DataFrame, mode: str) -> list[str]:
-    if sel.empty:
-        return []
-    p = sel[sel["method"] == "progressive"]
-    a = sel[sel["method"] == "adaptive"]
-    if p.empty:
-        return []
-    out = [
-        f"Progressive is lower than adaptive in {int(p['wins_vs_adaptive'].sum())}/{len(p)} "
-        f"(representative, seed) pairs; median after: adaptive {a['after'].median():.3f}, "
-        f"progressive {p['after'].median():.3f}."
-    ]
-    if mode == "until":
-        ratio = (p["cycles"].to_numpy() / a["cycles"].to_numpy()) if len(a) == len(p) else []
-        out.append(
-            f"Cycles used: adaptive median {a['cycles'].median():.0f}, progressive "
-            f"{p['cycles'].median():.0f}"
-            + (f" ({np.median(ratio):.2f}× per pair)" if len(ratio) else "")
-            + f"; against a direct run of the same cycles, progressive is lower in "
-            f"{int(p['wins_vs_same_cycles'].sum())}/{len(p)}."
-        )
-    return out

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from anmrehab.data.trsp import N_POINTS
 from anmrehab.experiments.common import band, record_of, summarise
 from anmrehab.experiments.framework.history import stage_history
 from anmrehab.experiments.toronto.runs import (
@@ -26,6 +27,7 @@ __all__ = [
     "notes",
     "progressive_bars",
     "progressive_curves",
+    "progressive_groups",
     "rule",
     "summary",
 ]
@@ -69,16 +71,23 @@ def summary(ps: pd.DataFrame, keys: list[str], k: int) -> pd.DataFrame:
 
 def columns(k: int, mode: str, n: int) -> list[Column]:
     cols = [
-        Column("first DTW", "first", "paper_first", paper_header="First"),
-        Column("DTW after (to the normal movement)", "after", "paper_after", paper_header="After"),
+        Column("first DTW", "first", "paper_first", paper_header="First", dtw=True),
+        Column(
+            "DTW after (to the normal movement)",
+            "after",
+            "paper_after",
+            paper_header="After",
+            dtw=True,
+        ),
         Column("improvement rate, %", "rate", "paper_improvement_rate_pct", fmt=".1f"),
-        Column("after / best constant", "after_over_constant"),
         Column("cycles", "cycles", fmt=".0f"),
-        Column("wall time, s", "wall_time_s"),
     ]
-    cols += [Column(f"carry-over DTW at stage {j}", f"carry_over_{j}") for j in range(2, k + 2)]
+    cols += [
+        Column(f"carry-over DTW at stage {j}", f"carry_over_{j}", dtw=True, detail=True)
+        for j in range(2, k + 2)
+    ]
     if mode == "until":
-        cols.append(Column("direct run of the same cycles", "direct_same_cycles"))
+        cols.append(Column("direct run of the same cycles", "direct_same_cycles", dtw=True))
         cols.append(
             Column(
                 "progressive lower than same-cycles direct",
@@ -97,7 +106,8 @@ def columns(k: int, mode: str, n: int) -> list[Column]:
             fmt="",
         )
     )
-    cols.append(Column("best-constant DTW", "best_constant", spread=False))
+    cols.append(Column("best-constant DTW", "best_constant", spread=False, dtw=True, detail=True))
+    cols.append(Column("wall time, s", "wall_time_s", detail=True))
     return cols
 
 
@@ -111,7 +121,7 @@ def rule(scale: TorontoScale) -> str:
 
 def notes(mode: str, n: int, scale: TorontoScale) -> list[str]:
     out = [
-        "Ours: median [q25–q75] across seeds. First: after the first cycle (progressive: of "
+        "Ours: the median across seeds and its IQR. First: after the first cycle (progressive: of "
         "stage 1, against path1); after: the final DTW against the normal movement; rate: "
         "(first − after) / first (Eq. 4).",
         "Carry-over DTW at stage j: the previous stage's elite on stage j's task before any "
@@ -144,7 +154,7 @@ def inputs_table(ps: pd.DataFrame, scale: TorontoScale) -> Table:
     keys = ["task", "mode", "stage_input"]
     summ = summary(sel, keys, k) if not sel.empty else pd.DataFrame(columns=keys)
     cols = [
-        Column("DTW after (to the normal movement)", "after"),
+        Column("DTW after (to the normal movement)", "after", dtw=True),
         Column("after / best constant", "after_over_constant"),
         Column("cycles", "cycles", fmt=".0f"),
     ]
@@ -166,6 +176,7 @@ def inputs_table(ps: pd.DataFrame, scale: TorontoScale) -> Table:
         sel,
         cols,
         (),
+        points=N_POINTS,
         notes=[
             "previous_output: the previous stage's learned trajectory (the paper's); "
             "compensatory: the first input kept; previous_target: the previous stage's target.",
@@ -179,46 +190,50 @@ def _pad(h: np.ndarray, n: int) -> np.ndarray:
     return np.concatenate([h, np.full(n - len(h), h[-1])]) if len(h) < n else h[:n]
 
 
-def progressive_curves(records, data, scale: TorontoScale, seeds) -> CurveFigure:
+def progressive_groups(data, scale: TorontoScale) -> list[tuple[str, str]]:
+    """``(task, representative)`` in table order: the panel and bar order of the figures."""
+    return [(t, rep) for t in progressive_tasks(data, scale) for _, rep in representatives(data, t)]
+
+
+def progressive_curves(records, data, scale: TorontoScale, seeds, beside=None) -> CurveFigure:
     n = scale.adaptive_cycles
     panels = []
-    for task in progressive_tasks(data, scale):
-        for _, rep in representatives(data, task):
-            d_h, f_h, u_h, bcs, totals = [], [], [], [], []
-            for s in seeds:
-                d = _rec(records, f"{task}.{rep}-direct", s)
-                f = _rec(records, f"{task}.{rep}-progressive-{PAPER_INPUT}-fixed", s)
-                u = _rec(records, f"{task}.{rep}-progressive-{PAPER_INPUT}-until", s)
-                if d is None or f is None or u is None:
-                    continue
-                d_h.append(stage_history(d["stages"][0]))
-                f_h.append(_concat(f))
-                fixed = f
-                u_h.append(_concat(u))
-                totals.append(len(u_h[-1]))
-                bcs.append(d["stages"][0]["best_constant"])
-            if not d_h:
+    for task, rep in progressive_groups(data, scale):
+        d_h, f_h, u_h, bcs, totals = [], [], [], [], []
+        for s in seeds:
+            d = _rec(records, f"{task}.{rep}-direct", s)
+            f = _rec(records, f"{task}.{rep}-progressive-{PAPER_INPUT}-fixed", s)
+            u = _rec(records, f"{task}.{rep}-progressive-{PAPER_INPUT}-until", s)
+            if d is None or f is None or u is None:
                 continue
-            span = int(max(max(totals), n) * 1.1)
-            bands = [
-                band([h[:span] for h in d_h], "adaptive (one stage)", color="#1f77b4"),
-                band(f_h, f"progressive, {n} cycles", color="#ff7f0e"),
-                band(
-                    [_pad(h, span) for h in u_h],
-                    "progressive, until no improvement",
-                    color="#d62728",
-                ),
-            ]
-            cuts = np.cumsum([st["cycles"] for st in fixed["stages"][:-1]])
-            panels.append(
-                Panel(
-                    f"{task} {rep}",
-                    bands,
-                    hlines=[(float(np.median(bcs)), "best-constant DTW")],
-                    vlines=[(float(c), "stage boundary (fixed budget)") for c in cuts]
-                    + [(float(np.median(totals)), "progressive until done ends (median)")],
-                )
+            d_h.append(stage_history(d["stages"][0]))
+            f_h.append(_concat(f))
+            fixed = f
+            u_h.append(_concat(u))
+            totals.append(len(u_h[-1]))
+            bcs.append(d["stages"][0]["best_constant"])
+        if not d_h:
+            continue
+        span = int(max(max(totals), n) * 1.1)
+        bands = [
+            band([h[:span] for h in d_h], "adaptive (one stage)", color="#1f77b4"),
+            band(f_h, f"progressive, {n} cycles", color="#ff7f0e"),
+            band(
+                [_pad(h, span) for h in u_h],
+                "progressive, until no improvement",
+                color="#d62728",
+            ),
+        ]
+        cuts = np.cumsum([st["cycles"] for st in fixed["stages"][:-1]])
+        panels.append(
+            Panel(
+                f"{task} {rep}",
+                bands,
+                hlines=[(float(np.median(bcs)), "best-constant DTW")],
+                vlines=[(float(c), "stage boundary (fixed budget)") for c in cuts]
+                + [(float(np.median(totals)), "progressive until done ends (median)")],
             )
+        )
     return CurveFigure(
         "toronto_progressive_curves",
         "Tables 22–25: learning curves, adaptive against progressive (median and IQR over seeds)",
@@ -226,17 +241,18 @@ def progressive_curves(records, data, scale: TorontoScale, seeds) -> CurveFigure
         ncols=3,
         caption="Progressive curves are against each stage's own target (path1, path2, normal), "
         "so they jump at stage boundaries; the adaptive curve is against the normal movement "
-        "throughout.",
+        "throughout. DTW per point, cm.",
+        ylabel="best DTW per point, cm",
+        table=beside,
+        y_factor=100 / N_POINTS,
+        panel_size=(4.1, 2.5),
     )
 
 
-def progressive_bars(ps: pd.DataFrame, scale: TorontoScale) -> BarFigure:
+def progressive_bars(ps: pd.DataFrame, scale: TorontoScale, data, beside=None) -> BarFigure:
     sel = ps[ps["stage_input"].isin(["", PAPER_INPUT])] if not ps.empty else ps
-    groups = (
-        sorted({f"{t} {r}" for t, r in zip(sel["task"], sel["representative"])})
-        if not sel.empty
-        else []
-    )
+    have = set(zip(sel["task"], sel["representative"])) if not sel.empty else set()
+    groups = [f"{t} {r}" for t, r in progressive_groups(data, scale) if (t, r) in have]
 
     def series(method, mode, col, label, color):
         vals = []
@@ -270,6 +286,8 @@ def progressive_bars(ps: pd.DataFrame, scale: TorontoScale) -> BarFigure:
                 "#7f7f7f",
             ),
         ],
-        ylabel="best DTW (m)",
-        caption="Median with IQR whiskers over seeds.",
+        ylabel="best DTW per point, cm",
+        caption="Median with IQR whiskers over seeds, as DTW per point (cm).",
+        table=beside,
+        y_factor=100 / N_POINTS,
     )

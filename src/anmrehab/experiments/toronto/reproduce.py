@@ -1,4 +1,4 @@
-"""The Toronto reproduction (Tables 12–19, 22–25): the plan, the tables, the report.
+"""The Toronto reproduction (Tables 12–20, 22–25): the plan, the tables, the report.
 
 The same run folder as ``reproduce world``: ``manifest.json`` (settings; a folder made with
 other settings or other data is refused), ``runs/<experiment>/<key>.s<seed>.json`` (one record
@@ -14,10 +14,11 @@ from __future__ import annotations
 from functools import partial
 from pathlib import Path
 
+from anmrehab.data.trsp import N_POINTS
 from anmrehab.experiments.framework.plan import RunPlan, seed_list
 from anmrehab.experiments.framework.run import Outcome, run_plan
 from anmrehab.experiments.framework.store import run_specs
-from anmrehab.experiments.toronto import adaptive, progressive
+from anmrehab.experiments.toronto import adaptive, matching, progressive
 from anmrehab.experiments.toronto.data import TorontoData, banner
 from anmrehab.experiments.toronto.scales import SCALES, TorontoScale
 from anmrehab.report import document
@@ -34,12 +35,13 @@ __all__ = [
     "write_report",
 ]
 
-EXPERIMENTS = (adaptive, progressive)
+EXPERIMENTS = (adaptive, matching, progressive)
 COMMAND = "anmrehab reproduce toronto"
 
 
 def plan(scale: str | TorontoScale, seeds: int, out, data: TorontoData) -> RunPlan:
-    """Every run of Tables 12–19 and 22–25 at ``scale`` for seeds ``0 .. seeds − 1``."""
+    """Every run of Tables 12–19 and 22–25 at ``scale`` for seeds ``0 .. seeds − 1`` (Table
+    20 needs none)."""
     sc = SCALES.get_scale(scale)
     seed_ids = seed_list(seeds)
     info = data.info
@@ -73,7 +75,7 @@ def run(p: RunPlan, executor, progress=None) -> dict[str, dict]:
 
 
 def results(p: RunPlan, records: dict) -> list:
-    """The tables and figures of both experiments (one ``ExperimentResult`` each)."""
+    """The tables and figures of the three experiments (one ``ExperimentResult`` each)."""
     return [mod.tables(records, p.context, p.scale, p.seeds) for mod in EXPERIMENTS]
 
 
@@ -85,10 +87,9 @@ def header_lines(manifest: dict) -> list[str]:
     inv = manifest.get("invocations", [{}])[-1]
     seeds = st.get("seeds", [])
     data = st.get("data", {})
-    seconds = document.fmt_seconds
     return [
         f"- anmrehab {st.get('anmrehab_version', '?')}, scale **{sc.get('name', '?')}** "
-        f"({sc.get('description', '')}), {len(seeds)} seeds ({', '.join(map(str, seeds))}).",
+        f"({sc.get('description', '')}), {document.seeds_phrase(seeds)}.",
         f"- Command: `{COMMAND} --scale {sc.get('name', '?')} --seeds {len(seeds)} "
         f"--out DIR`; executor: {inv.get('executor', '?')}.",
         f"- Data: {manifest.get('source', '?')}; "
@@ -96,9 +97,7 @@ def header_lines(manifest: dict) -> list[str]:
         + f" (digest `{data.get('digest', '?')}`); learner bounds: "
         f"`{st.get('bounds_scope', '?')}`.",
         document.machine_line(manifest),
-        f"- Runs: {manifest.get('runs_total', '?')} ({manifest.get('cycles_total', 0):,} "
-        f"learning cycles at most); wall time {seconds(manifest.get('wall_time_s'))}, run "
-        f"time summed over runs {seconds(manifest.get('run_time_s'))}.",
+        document.runs_line(manifest, "learning cycles at most"),
         f"- Cycle counts: {sc.get('adaptive_cycles')} per adaptive run (Tables 12–19) and as "
         f"the fixed budget (Tables 22–23); until no improvement: ≤ "
         f"{100 * stop.get('min_improvement', 0):g} % better over {stop.get('patience')} "
@@ -112,10 +111,13 @@ def header_lines(manifest: dict) -> list[str]:
 
 READING = [
     document.OURS_AND_PAPER,
-    "DTW (Eq. 3) is the sum of the per-axis DTWs of the hand's x, y and z, in metres of Kinect "
-    "coordinates (relative to SpineBase). The paper's Toronto DTWs are in unstated units of its "
-    "Eq. 2 outputs, so raw DTWs are not comparable across the two; improvement rates and who "
-    "wins are.",
+    document.dtw_note(
+        "the hand's path (Kinect coordinates relative to SpineBase) and its target",
+        N_POINTS,
+        "The paper's Toronto DTWs are in unstated units of its Eq. 2 outputs.",
+        3,
+    ),
+    document.MORE_COLUMNS,
     "Best-constant DTW: the DTW of the best flat line (docs/model.md §9). A result at or above "
     "it has learned nothing a constant could not do.",
 ]
@@ -133,17 +135,17 @@ def _flag(manifest: dict) -> str | None:
 
 #: How the Toronto report looks; synthetic data flags every file.
 REPORT = document.Report(
-    title="Toronto reproduction: Tables 12–19 and 22–25",
+    title="Toronto reproduction: Tables 12–20 and 22–25",
     header=header_lines,
     reading=READING,
     banner=_flag,
 )
 
 
-def write_report(out, sections, manifest: dict, *, figures: bool = True) -> list[Path]:
-    """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``report.md`` and
-    ``report.html``, labelled synthetic when the data is."""
-    return document.write_report(out, sections, manifest, REPORT, figures=figures)
+def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=None) -> list[Path]:
+    """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``report.md``,
+    ``report.html`` and ``report_verdict.json``, labelled synthetic when the data is."""
+    return document.write_report(out, sections, manifest, REPORT, figures=figures, finish=finish)
 
 
 def reproduce_toronto(

@@ -7,6 +7,12 @@ missing, except in CI (``CI`` set), where it fails instead: CI must run the brow
 :func:`load_page` opens a ``file://`` page, lets it settle, and returns a :class:`PageReport`:
 every console message and page error, every request the page made (any that would leave the
 machine is blocked and recorded), every image with whether it loaded, and a screenshot.
+
+:data:`PAGE_CHECKS` are the JavaScript expressions a report page is checked with (pass them as
+``evaluate``): element ids used twice, links to anchors that do not exist, headline table
+columns outside the visible width, figures shown smaller than their own size, whether the page
+scrolls sideways, and where a long table's header row is when the window is scrolled halfway
+down that table (it should stick to the top).
 """
 
 from __future__ import annotations
@@ -46,6 +52,38 @@ def require_chromium() -> str:
             pytest.fail(f"CI must run the browser tests, but {why}")
         pytest.skip(why)
     return exe
+
+
+#: What a report page is checked with (name → JavaScript expression; see the module doc).
+PAGE_CHECKS = {
+    "duplicate_ids": "(() => { const ids = [...document.querySelectorAll('[id]')].map(e => e.id);"
+    " return [...new Set(ids.filter((x, i) => ids.indexOf(x) !== i))]; })()",
+    "broken_anchors": "[...document.querySelectorAll('a[href^=\"#\"]')]"
+    ".map(a => a.getAttribute('href').slice(1))"
+    ".filter(id => !document.getElementById(decodeURIComponent(id)))",
+    # every header cell of a headline table inside the window and inside its table's box
+    "hidden_columns": "(() => { const W = document.documentElement.clientWidth; const out = [];"
+    " for (const t of document.querySelectorAll('table.headline')) {"
+    "  const box = t.parentElement.getBoundingClientRect();"
+    "  for (const th of t.querySelectorAll('thead th')) { const r = th.getBoundingClientRect();"
+    "   if (r.left < -0.5 || r.right > Math.min(W, box.right) + 0.5)"
+    "    out.push([t.dataset.table, th.textContent, Math.round(r.right)]); } }"
+    " return out; })()",
+    "headline_tables": "document.querySelectorAll('table.headline').length",
+    "page_scrolls_sideways": "document.documentElement.scrollWidth >"
+    " document.documentElement.clientWidth",
+    # a figure shown below 97 % of its width attribute (its own size, 96 CSS px an inch)
+    "shrunk_figures": "[...document.querySelectorAll('figure img[width]')]"
+    ".filter(i => i.clientWidth < 0.97 * Number(i.getAttribute('width')))"
+    ".map(i => [i.getAttribute('src'), i.clientWidth, Number(i.getAttribute('width'))])",
+    # scroll halfway down the longest headline table: its header row's top (0 if it sticks)
+    "sticky_header": "(() => { let best = null; for (const t of document.querySelectorAll("
+    "'table.headline')) if (!best || t.rows.length > best.rows.length) best = t;"
+    " if (!best || best.rows.length < 12) return null; const r = best.getBoundingClientRect();"
+    " window.scrollTo(0, window.scrollY + r.top + r.height / 2);"
+    " const top = best.querySelector('thead th').getBoundingClientRect().top;"
+    " window.scrollTo(0, 0); return [best.dataset.table, best.rows.length, Math.round(top)]; })()",
+}
 
 
 @dataclass

@@ -59,7 +59,8 @@ def test_info_reports_warnings(tmp_path, capsys):
         ["trsp", "info", "/no/such/folder"],
         ["trsp", "match", "{tiny}", "--movement", "Fwr", "--side", "L", "--out", "{out}"],
         ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--side", "X", "--out", "{out}"],
-        ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--out", "{out}"],
+        ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--side", "L", "--side", "up",
+         "--out", "{out}"],
         ["trsp", "cluster", "{tiny}", "--side", "left-ish", "--out", "{out}"],
         ["trsp", "match", "{tiny}", "--movement", "Fwr_Bck", "--side", "L", "--metric", "cos",
          "--out", "{out}"],
@@ -103,6 +104,25 @@ def test_match_outputs(tiny, tmp_path, capsys):
     assert (out_dir / "heatmap_Sd2Sd_Bck_L_euclidean.png").is_file()
     assert (out_dir / "nearest_Sd2Sd_Bck_L_euclidean.csv").is_file()
     assert "never 0" in (out_dir / "match_Sd2Sd_Bck_L_euclidean.md").read_text()
+
+
+def test_match_writes_all_four_matrices_by_default(tiny, tmp_path, capsys):
+    out_dir = tmp_path / "all"
+    code, out, _ = run(["trsp", "match", str(tiny), "--out", str(out_dir)], capsys)
+    assert code == 0
+    tasks = ["Fwr_Bck_L", "Fwr_Bck_R", "Sd2Sd_Bck_L", "Sd2Sd_Bck_R"]
+    for t in tasks:
+        assert (out_dir / f"match_{t}_euclidean.csv").is_file(), t
+        assert (out_dir / f"heatmap_{t}_euclidean.png").is_file(), t
+        assert f"{t}: nearest healthy LnFwr movement" in out
+    # --side narrows it to one arm, both movements
+    code, out, _ = run(["trsp", "match", str(tiny), "--side", "r", "--out", str(tmp_path / "r")],
+                       capsys)  # fmt: skip
+    assert code == 0
+    assert sorted(p.name for p in (tmp_path / "r").glob("match_*.csv")) == [
+        "match_Fwr_Bck_R_euclidean.csv",
+        "match_Sd2Sd_Bck_R_euclidean.csv",
+    ]
 
 
 def test_info_lists_a_subject_with_no_readable_trial(tiny, tmp_path, capsys):

@@ -32,6 +32,9 @@ def _data() -> TorontoData:
         table=lambda: pd.DataFrame({"subject": ["H01", "H05"], "cluster": [1, 1]}),
         representatives={1: "H05"},
         subjects=("H01", "H05"),
+        k=1,
+        method="average",
+        metric="euclidean",
     )
     bounds = np.array([[-1.0, -1.0, -1.0], [1.0, 1.0, 1.0]])
     td = TaskData(

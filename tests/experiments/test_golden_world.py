@@ -301,5 +301,10 @@ def test_table9_the_first_cycle_after_the_switch():
     assert a["paper_first_cycle_dtw"] == 11.6  # the paper's Table 9, Shrug → Up-lift
     b = row(t9.summary, **{"from": "up-lift", "to": "shrug"})
     assert (b["first"], b["first_over_constant"], b["paper_first_cycle_dtw"]) == (3, 1.5, 10.9)
-    grid = res.figures[0].grids[0].values  # rows: from shrug, up-lift; columns: to
-    assert grid[0, 1] == 6 and grid[1, 0] == 3 and np.isnan(grid[0, 0])
+    # the heat map ranks the cells both tables have (raw DTWs are in different units):
+    # ours 6 (shrug → up-lift) and 3 (up-lift → shrug), the paper's 11.6 and 10.9
+    heat = res.figures[0]
+    ours, paper = (g.values for g in heat.grids)  # rows: from shrug, up-lift; columns: to
+    assert ours[0, 1] == 2 and ours[1, 0] == 1 and np.isnan(ours[0, 0])
+    assert paper[0, 1] == 2 and paper[1, 0] == 1 and np.isnan(paper[1, 1])
+    assert heat.shared and (heat.vmin, heat.vmax) == (1, 2) and heat.table == "table9"

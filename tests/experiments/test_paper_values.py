@@ -90,3 +90,32 @@ def test_internal_consistency_catches_typos():
 def test_paper_frame_prefixes_values():
     df = paper_frame("3")
     assert list(df.columns) == ["target", "paper_dtw_600", "paper_improvement_rate_pct", "paper_r2"]
+
+
+def test_table20_as_printed_with_h2_blank_on_the_right():
+    t = paper_values()["tables"]["20"]
+    assert (t["dataset"], t["patient"], t["compensation"]) == ("toronto", "P04", "LnFwr")
+    rows = {}
+    for r in t["records"]:
+        rows.setdefault(f"{r['movement']}_{r['side']}", {})[r["healthy"]] = r["difference"]
+    assert {k: len(v) for k, v in rows.items()} == {
+        "Fwr_Bck_L": 10, "Fwr_Bck_R": 9, "Sd2Sd_Bck_L": 10, "Sd2Sd_Bck_R": 9,
+    }  # fmt: skip
+    assert "H02" not in rows["Fwr_Bck_R"] and "H02" not in rows["Sd2Sd_Bck_R"]
+    # each row as the text extraction runs it together (paper.txt, Table 20)
+    printed = {
+        "Fwr_Bck_L": "4.44.47.317.72.512.02.312.32.20.8",
+        "Fwr_Bck_R": "3.79.332.25.113.01.38.15.811.2",
+        "Sd2Sd_Bck_L": "9.11.79.20.36.816.73.68.55.65.0",
+        "Sd2Sd_Bck_R": "10.84.25.712.64.24.610.713.914.4",
+    }
+    for task, text in printed.items():
+        assert "".join(f"{v:.1f}" for _, v in sorted(rows[task].items())) == text, task
+    # the text (§4.2.2): P4 is closest to h10, h7, h4, and h3 and h6 (a tie)
+    nearest = {k: {h for h, v in r.items() if v == min(r.values())} for k, r in rows.items()}
+    assert nearest == {
+        "Fwr_Bck_L": {"H10"}, "Fwr_Bck_R": {"H07"}, "Sd2Sd_Bck_L": {"H04"},
+        "Sd2Sd_Bck_R": {"H03", "H06"},
+    }  # fmt: skip
+    assert cell("20", movement="Fwr_Bck", side="R", healthy="H04")["difference"] == 32.2
+    assert cell("20", movement="Sd2Sd_Bck", side="L", healthy="H06")["difference"] == 16.7

@@ -45,8 +45,8 @@ def test_smoke_writes_every_table_labelled_synthetic(tiny, tmp_path, capsys):
     code, stdout, err = run(args, capsys)
     assert code == 0, err
     assert "report.md" in stdout and "SYNTHETIC DATA" in err
-    ids = [f"table{i}" for i in (*range(12, 20), 22, 23, 24, 25)]
-    ids += ["toronto_bounds", "toronto_stage_inputs"]
+    ids = [f"table{i}" for i in (*range(12, 21), 22, 23, 24, 25)]
+    ids += ["toronto_bounds", "toronto_stage_inputs", "toronto_nearest"]
     for tid in ids:
         for suffix in (".csv", "_seeds.csv", ".md"):
             assert (out / f"{tid}{suffix}").is_file(), tid + suffix
@@ -62,7 +62,17 @@ def test_smoke_writes_every_table_labelled_synthetic(tiny, tmp_path, capsys):
     assert md.startswith("# SYNTHETIC DATA") and "(paper)" in md and "carry-over" in md
     html = (out / "report.html").read_text()
     pngs = sorted(p.name for p in out.glob("*.png"))
-    assert len(pngs) == 4 and all(f"src='{p}'" in html for p in pngs)
+    tasks = ("Fwr_Bck_L", "Fwr_Bck_R", "Sd2Sd_Bck_L", "Sd2Sd_Bck_R")
+    figs = {f"fig12_{t}.png" for t in tasks} | {f"fig13_{t}.png" for t in tasks}
+    assert figs <= set(pngs) and len(pngs) == 12  # the dendrograms, heat maps and 4 more
+    assert all(f"src='{p}'" in html for p in pngs)
+    # Table 20 (P04 against the healthy participants) holds ours beside the paper's
+    t20 = pd.read_csv(out / "table20.csv", comment="#")
+    assert {"healthy", "Fwr_Bck_L", "paper_Fwr_Bck_L", "Fwr_Bck_L_m"} <= set(t20)
+    assert t20.set_index("healthy").loc["H10", "paper_Fwr_Bck_L"] == 0.8
+    assert t20["Fwr_Bck_L"].notna().sum() == 4  # the tiny cohort: H01–H04
+    verdicts = json.loads((out / "report_verdict.json").read_text())
+    assert "table20" in {t["id"] for t in verdicts["tables"]}
     man = json.loads((out / "manifest.json").read_text())
     assert man["command"] == "anmrehab reproduce toronto" and man["synthetic"] is True
     assert man["settings"]["dataset"] == "toronto" and man["status"] == "done"
@@ -114,7 +124,7 @@ def test_paper_values_of_the_toronto_tables():
     assert counts == {"12": 3, "13": 7, "14": 3, "15": 6, "16": 3, "17": 7, "18": 4, "19": 5,
                       "22": 6, "23": 6, "24": 6, "25": 6}  # fmt: skip
     for n, t in tables.items():
-        if t["dataset"] != "toronto":
+        if t["dataset"] != "toronto" or n == "20":  # Table 20 holds distances: its own test
             continue
         for r in t["records"]:
             assert set(r) == set(t["keys"]) | set(t["values"])

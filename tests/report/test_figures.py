@@ -83,11 +83,13 @@ def test_reports_gather_tables_and_figures(tmp_path):
     names = {p.name for p in written}
     assert {"t1.csv", "t1_seeds.csv", "t1.md", "s.png", "report.md", "report.html"} <= names
     html = (tmp_path / "report.html").read_text()
-    assert "<img src='s.png'" in html and "T1 &lt;x&gt;" in html and "<code>code</code>" in html
+    assert "<img src='s.png' width=" in html and "T1 &lt;x&gt;" in html
+    assert "<code>code</code>" in html
     assert 'class="num paper"' in html and "<li>seeds [0]</li>" in html
     md = render_markdown([sec], man, title="R", header=["- h"], reading=["read"])
     assert "![scatter](s.png)" in md and "- found" in md and "- why" in md
-    assert md.startswith("# R\n\n- h\n\n## How to read the tables\n\n- read\n")
+    assert md.startswith("# R\n\n- h\n\n## Contents\n\n- [How to read the tables]")
+    assert "\n## How to read the tables\n\n- read\n" in md
     assert "How to read" not in render_markdown([sec], man, title="R", header=[], reading=[])
     write_report(tmp_path / "np", [sec], man, style, figures=False)
     assert not list((tmp_path / "np").glob("*.png"))

@@ -38,7 +38,8 @@ def test_display_frame():
     df = display_frame(table())
     assert list(df.columns) == ["movement", "DTW", "DTW at 600 (paper)", "flag"]
     assert df.iloc[0].tolist() == ["a", "1.50 [1.00–2.25]", "3.00", "yes"]
-    assert df.iloc[1].tolist() == ["b", "2.00", "", "no"]  # no spread when q25 = q75 = median
+    # no spread when q25 = q75 = median; a missing value is a dash
+    assert df.iloc[1].tolist() == ["b", "2.00", "—", "no"]
 
 
 def test_format_cell():

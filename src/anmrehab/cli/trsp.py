@@ -15,7 +15,7 @@ from rich.table import Table
 
 from anmrehab.atomic import output_folder
 from anmrehab.cli.app import cli
-from anmrehab.data.trsp import load_dataset, normalise_movement, normalise_side
+from anmrehab.data.trsp import MOVEMENTS, SIDES, load_dataset, normalise_movement, normalise_side
 from anmrehab.data.trsp.inventory import MISSING, dataset_banner, inventory
 from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import OptionError
@@ -240,8 +240,22 @@ def trsp_cluster_command(path, out, metric, method, k, movements, sides, no_plot
 
 @trsp_group.command("match")
 @click.argument("path", metavar="PATH")
-@click.option("--movement", required=True, metavar="Fwr_Bck|Sd2Sd_Bck", callback=_trsp_movement)
-@click.option("--side", required=True, metavar="L|R", callback=_trsp_side)
+@click.option(
+    "--movement",
+    "movements",
+    multiple=True,
+    metavar="Fwr_Bck|Sd2Sd_Bck",
+    callback=_trsp_movement,
+    help="Only this movement (repeatable; default both).",
+)
+@click.option(
+    "--side",
+    "sides",
+    multiple=True,
+    metavar="L|R",
+    callback=_trsp_side,
+    help="Only this arm (repeatable; default both).",
+)
 @click.option(
     "--metric",
     type=_TRSP_METRIC,
@@ -250,23 +264,28 @@ def trsp_cluster_command(path, out, metric, method, k, movements, sides, no_plot
     help="Flattened Euclidean norm (the paper's Euclidean distance), or DTW.",
 )
 @click.option("--out", "out", required=True, metavar="DIR", help="Folder for CSV, PNG, Markdown.")
-@click.option("--no-plot", is_flag=True, help="Skip the heat-map PNG.")
-def trsp_match_command(path, movement, side, metric, out, no_plot) -> None:
-    """Distances of each patient to each healthy LnFwr movement (Table 20, Fig. 13)."""
+@click.option("--no-plot", is_flag=True, help="Skip the heat-map PNGs.")
+def trsp_match_command(path, movements, sides, metric, out, no_plot) -> None:
+    """Distances of each patient to each healthy LnFwr movement (Table 20, Fig. 13), for
+    every movement and arm (all four matrices unless --movement/--side narrow them)."""
     ds = load_dataset(path)
-    r, nearest, written = write_match(ds, movement, side, out, metric=metric, plot=not no_plot)
+    tasks = [(m, s) for m in movements or MOVEMENTS for s in sides or SIDES]
     console = Console()
     _print_banner(console, dataset_banner(ds))
-    table = Table(title=f"{r.task}: nearest healthy {r.compensation} movement ({metric})")
-    for col in ("patient", "nearest", "distance", "compared"):
-        table.add_column(col, justify="right" if col in ("distance", "compared") else "left")
-    for _, row in nearest.iterrows():
-        has = row["n_compared"] > 0
-        table.add_row(
-            row["patient"],
-            row["nearest"] if has else "[red]no data[/]",
-            f"{row['distance']:.3f}" if has else "–",
-            str(row["n_compared"]),
-        )
-    console.print(table)
+    written = []
+    for movement, side in tasks:
+        r, nearest, files = write_match(ds, movement, side, out, metric=metric, plot=not no_plot)
+        written += files
+        table = Table(title=f"{r.task}: nearest healthy {r.compensation} movement ({metric})")
+        for col in ("patient", "nearest", "distance", "compared"):
+            table.add_column(col, justify="right" if col in ("distance", "compared") else "left")
+        for _, row in nearest.iterrows():
+            has = row["n_compared"] > 0
+            table.add_row(
+                row["patient"],
+                row["nearest"] if has else "[red]no data[/]",
+                f"{row['distance']:.3f}" if has else "–",
+                str(row["n_compared"]),
+            )
+        console.print(table)
     console.print(f"wrote {len(written)} files to {out}")

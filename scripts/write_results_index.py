@@ -1,0 +1,22 @@
+"""Write the landing page of a results folder, ``<folder>/index.html`` (default: results/):
+a link to every report and plan in it, with each report's verdict.
+
+    python scripts/write_results_index.py [FOLDER]
+
+Run it after regenerating any report (``anmrehab reproduce …``, ``anmrehab compare …``,
+``anmrehab plan …``); the page is made from the files alone, so the same folder gives the same
+page (``tests/report/test_index.py`` checks that the committed one is up to date).
+"""
+
+import sys
+from pathlib import Path
+
+from anmrehab.report.index import write_index
+
+RESULTS = Path(__file__).parents[1] / "results"
+
+if __name__ == "__main__":
+    folder = Path(sys.argv[1]) if len(sys.argv) > 1 else RESULTS
+    if not folder.is_dir():
+        sys.exit(f"write_results_index: {folder} is not a folder")
+    print(f"wrote {write_index(folder)}")

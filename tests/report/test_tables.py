@@ -5,7 +5,15 @@ import io
 import numpy as np
 import pandas as pd
 
-from anmrehab.report.tables import Column, Table, display_frame, format_cell, to_csv, to_markdown
+from anmrehab.report.tables import (
+    Column,
+    Table,
+    display_frame,
+    format_cell,
+    minus_signs,
+    to_csv,
+    to_markdown,
+)
 
 
 def table():
@@ -60,3 +68,9 @@ def test_csv_round_trips_floats_exactly():
     df = pd.DataFrame({"x": [0.1 + 0.2, 1 / 3, 1e-17]})
     back = pd.read_csv(io.StringIO(to_csv(df)))
     assert back["x"].tolist() == df["x"].tolist()
+
+
+def test_minus_signs_in_sentences():
+    text = "a rank correlation of -0.37 (range 1–-2); 4-DOF, H01-H10, --seeds 2"
+    want = "a rank correlation of −0.37 (range 1–−2); 4-DOF, H01-H10, --seeds 2"
+    assert minus_signs(text) == want

@@ -132,8 +132,8 @@ def grid_figure(
         fid,
         f"{title} (rank correlation {rho:.2f})" if n >= 3 else title,
         [
-            Grid("ours (median over seeds)", r, k, ours, fmt=".0f"),
-            Grid("the paper's", r, k, paper, fmt=".0f"),
+            Grid("ours (median over seeds)", r, k, ours, fmt=".3g"),
+            Grid("the paper's", r, k, paper, fmt=".3g"),
         ],
         colorbar=f"rank of the DTW after the stage (1 = lowest of {n})",
         caption="Rows: the stage's input (the movement learned before); columns: its target. "

@@ -162,8 +162,8 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
                 f"table{no}_grid",
                 f"Table {no}: DTW after the first cycle on the new {k}-DOF target, ranked",
                 [
-                    Grid("ours (median over seeds)", labels, labels, ours_r, fmt=".0f"),
-                    Grid("the paper's", labels, labels, paper_r, fmt=".0f"),
+                    Grid("ours (median over seeds)", labels, labels, ours_r, fmt=".3g"),
+                    Grid("the paper's", labels, labels, paper_r, fmt=".3g"),
                 ],
                 colorbar=f"rank of the first-cycle DTW (1 = lowest of {cells})",
                 caption="Rows: the movement learned first; columns: the movement switched to. "

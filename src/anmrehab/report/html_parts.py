@@ -12,7 +12,7 @@ from __future__ import annotations
 import html
 import re
 
-from anmrehab.report.tables import Cell, Table, display_cells, has_detail
+from anmrehab.report.tables import Cell, Table, display_cells, has_detail, minus_signs
 from anmrehab.report.verdict import status_class
 
 __all__ = ["CSS", "contents", "figure_html", "inline", "table_block", "verdict_block"]
@@ -152,7 +152,7 @@ def table_block(table: Table, figures, sizes: dict) -> list[str]:
     if table.notes:
         parts.append(_items(table.notes, "notes"))
     if table.findings:
-        parts += ["<p><b>Findings</b></p>", _items(table.findings)]
+        parts += ["<p><b>Findings</b></p>", _items([minus_signs(f) for f in table.findings])]
     if figures:
         parts.append(
             "<div class='figs'>"
@@ -181,7 +181,8 @@ def verdict_block(sections, note: str) -> list[str]:
             if t.verdict is not None:
                 v = t.verdict
                 checks = "".join(
-                    f"<li class='{_mark(c.passed)}'>{inline(c.text)}</li>" for c in v.checks
+                    f"<li class='{_mark(c.passed)}'>{inline(minus_signs(c.text))}</li>"
+                    for c in v.checks
                 )
                 rows.append(
                     f"<tr><td>{link}</td><td>{inline(v.measure)}</td><td><span class='badge "

@@ -14,7 +14,7 @@ from __future__ import annotations
 import re
 
 from anmrehab.report.html import split_figures
-from anmrehab.report.tables import to_markdown
+from anmrehab.report.tables import minus_signs, to_markdown
 
 __all__ = ["render_markdown", "slug"]
 
@@ -37,7 +37,8 @@ def _verdict(sections, note: str) -> list[str]:
             if t.verdict is not None:
                 v = t.verdict
                 checks = "<br>".join(
-                    {True: "✓ ", False: "✗ ", None: "? "}[c.passed] + c.text.replace("|", "\\|")
+                    {True: "✓ ", False: "✗ ", None: "? "}[c.passed]
+                    + minus_signs(c.text).replace("|", "\\|")
                     for c in v.checks
                 )
                 rows.append(f"| {_label(t)} | {v.measure} | **{v.status}** | {checks} |")
@@ -110,7 +111,7 @@ def render_markdown(
         for t in sec.tables:
             out += [to_markdown(t), ""]
             if t.findings:
-                out += ["Findings:", ""] + [f"- {f}" for f in t.findings] + [""]
+                out += ["Findings:", ""] + [f"- {minus_signs(f)}" for f in t.findings] + [""]
             for f in beside.get(t.id, []):
                 out += _figure(f)
         for f in rest:

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import io
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -44,6 +45,7 @@ __all__ = [
     "display_cells",
     "display_frame",
     "format_cell",
+    "minus_signs",
     "to_csv",
     "to_markdown",
     "write_table",
@@ -120,6 +122,15 @@ class Cell:
         if self.extra:
             out += " · " + " · ".join(self.extra)
         return out
+
+
+_HYPHEN_MINUS = re.compile(r"(?<![\w\-])-(?=\d)")
+
+
+def minus_signs(text: str) -> str:
+    """``-0.37`` → ``−0.37`` in a sentence (a hyphen before a digit, after no word: not in
+    ``4-DOF`` or ``H01-H10``), as the tables print negative numbers."""
+    return _HYPHEN_MINUS.sub("−", str(text))
 
 
 def format_cell(value, fmt: str = ".2f", suffix: str = "") -> str:

@@ -173,6 +173,24 @@ def _trsp_side(ctx, param, value):
     return _trsp_normalised(normalise_side)(ctx, param, value)
 
 
+_movements_option = click.option(
+    "--movement",
+    "movements",
+    multiple=True,
+    metavar="Fwr_Bck|Sd2Sd_Bck",
+    callback=_trsp_movement,
+    help="Only this movement (repeatable; default both).",
+)
+_sides_option = click.option(
+    "--side",
+    "sides",
+    multiple=True,
+    metavar="L|R",
+    callback=_trsp_side,
+    help="Only this arm (repeatable; default both).",
+)
+
+
 @trsp_group.command("cluster")
 @click.argument("path", metavar="PATH")
 @click.option("--out", "out", required=True, metavar="DIR", help="Folder for CSV, PNG, Markdown.")
@@ -198,22 +216,8 @@ def _trsp_side(ctx, param, value):
     default=None,
     help="Force this cluster count (default: the best silhouette over 2–5).",
 )
-@click.option(
-    "--movement",
-    "movements",
-    multiple=True,
-    metavar="Fwr_Bck|Sd2Sd_Bck",
-    callback=_trsp_movement,
-    help="Only this movement (repeatable; default both).",
-)
-@click.option(
-    "--side",
-    "sides",
-    multiple=True,
-    metavar="L|R",
-    callback=_trsp_side,
-    help="Only this arm (repeatable; default both).",
-)
+@_movements_option
+@_sides_option
 @click.option("--no-plot", is_flag=True, help="Skip the dendrogram PNGs.")
 def trsp_cluster_command(path, out, metric, method, k, movements, sides, no_plot) -> None:
     """Cluster healthy participants' central trajectories per movement and arm (Fig. 12)."""
@@ -240,22 +244,8 @@ def trsp_cluster_command(path, out, metric, method, k, movements, sides, no_plot
 
 @trsp_group.command("match")
 @click.argument("path", metavar="PATH")
-@click.option(
-    "--movement",
-    "movements",
-    multiple=True,
-    metavar="Fwr_Bck|Sd2Sd_Bck",
-    callback=_trsp_movement,
-    help="Only this movement (repeatable; default both).",
-)
-@click.option(
-    "--side",
-    "sides",
-    multiple=True,
-    metavar="L|R",
-    callback=_trsp_side,
-    help="Only this arm (repeatable; default both).",
-)
+@_movements_option
+@_sides_option
 @click.option(
     "--metric",
     type=_TRSP_METRIC,

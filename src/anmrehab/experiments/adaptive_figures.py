@@ -17,6 +17,7 @@ __all__ = [
     "grid_figure",
     "grid_values",
     "rank_grids",
+    "rank_heatmap",
 ]
 
 #: The experiment's name (its records' folder).
@@ -118,29 +119,41 @@ def rank_grids(summ, rows, cols, ours: str, paper: str) -> tuple[np.ndarray, np.
     return out[0], out[1]
 
 
-def grid_figure(
-    fid: str, title: str, summ: pd.DataFrame, rows: list[str], cols: list[str]
-) -> HeatmapFigure:
-    """Ours (median DTW after the stage) beside the paper's, as ranks over the cells both
-    have, on one colour scale (raw DTWs are in different units); rows from, columns to."""
-    ours, paper = rank_grids(summ, rows, cols, "after", "paper_after")
+def rank_heatmap(
+    fid: str, title: str, summ: pd.DataFrame, rows: list[str], cols: list[str], *,
+    ours: str, paper: str, what: str, caption: str,
+) -> HeatmapFigure:  # fmt: skip
+    """Ours (``ours``, the median over seeds) beside the paper's (``paper``), as ranks over
+    the cells both have, on one colour scale (raw DTWs are in different units); rows from,
+    columns to; ``what`` names the ranked DTW."""
+    a, b = rank_grids(summ, rows, cols, ours, paper)
     r = [world.label(x) for x in rows]
     k = [world.label(x) for x in cols]
-    n = int(np.isfinite(ours).sum())
-    rho = pd.Series(ours[np.isfinite(ours)]).corr(pd.Series(paper[np.isfinite(paper)]))
+    n = int(np.isfinite(a).sum())
+    rho = pd.Series(a[np.isfinite(a)]).corr(pd.Series(b[np.isfinite(b)]))
     return HeatmapFigure(
         fid,
-        f"{title} (rank correlation {rho:.2f})" if n >= 3 else title,
+        f"{title} (rank correlation {rho:.2f})".replace("-", "−") if n >= 3 else title,
         [
-            Grid("ours (median over seeds)", r, k, ours, fmt=".3g"),
-            Grid("the paper's", r, k, paper, fmt=".3g"),
+            Grid("ours (median over seeds)", r, k, a, fmt=".3g"),
+            Grid("the paper's", r, k, b, fmt=".3g"),
         ],
-        colorbar=f"rank of the DTW after the stage (1 = lowest of {n})",
-        caption="Rows: the stage's input (the movement learned before); columns: its target. "
-        "Each cell is the rank of its DTW among the table's cells, ours and the paper's on "
-        "the same scale: raw DTWs are in different units, ranks are comparable.",
+        colorbar=f"rank of the {what} (1 = lowest of {n})",
+        caption=caption + " Each cell is the rank of its DTW among the table's cells, ours and "
+        "the paper's on one scale: raw DTWs are in different units, ranks are comparable.",
         table=fid.split("_", 1)[0],
         shared=True,
         vmin=1,
         vmax=max(n, 2),
     )
+
+
+def grid_figure(
+    fid: str, title: str, summ: pd.DataFrame, rows: list[str], cols: list[str]
+) -> HeatmapFigure:
+    """Tables 6 and 7: the DTW after the stage, ranked, ours beside the paper's."""
+    return rank_heatmap(
+        fid, title, summ, rows, cols, ours="after", paper="paper_after",
+        what="DTW after the stage",
+        caption="Rows: the stage's input (the movement learned before); columns: its target.",
+    )  # fmt: skip

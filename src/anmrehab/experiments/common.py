@@ -27,6 +27,7 @@ __all__ = [
     "record_of",
     "spread",
     "summarise",
+    "transfer_wins",
 ]
 
 STATS = ("q25", "q75", "min", "max")
@@ -139,6 +140,18 @@ def transfer_columns(without_1: float, without_n: float, scratch_total: float, s
         "wins_n": bool(final < without_n),
         "wins_total": bool(final < scratch_total),
     }
+
+
+def transfer_wins(frame: pd.DataFrame, n: int, total: int, pairs: str, lead: str = "") -> str:
+    """The sentence of how often transfer gives the lower DTW, from the ``wins_1``, ``wins_n``
+    and ``wins_total`` columns of :func:`transfer_columns` rows (``pairs``: what a row is)."""
+    k = len(frame)
+    head = f"{lead}transfer" if lead else "Transfer"
+    return (
+        f"{head} gives the lower DTW at cycle 1 in {int(frame['wins_1'].sum())} of {k} "
+        f"{pairs}, at cycle {n} in {int(frame['wins_n'].sum())}, and against a run from "
+        f"scratch of {total} cycles in {int(frame['wins_total'].sum())}."
+    )
 
 
 def band(

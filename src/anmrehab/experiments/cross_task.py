@@ -15,11 +15,10 @@ DTW mostly measures how far B is from A.
 
 from __future__ import annotations
 
-import numpy as np
 import pandas as pd
 
 from anmrehab.experiments import world
-from anmrehab.experiments.adaptive_figures import rank_grids
+from anmrehab.experiments.adaptive_figures import rank_heatmap
 from anmrehab.experiments.common import (
     ExperimentResult,
     first_stage_panel,
@@ -31,7 +30,7 @@ from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
 from anmrehab.experiments.verdicts import ranks_agree, verdict
 from anmrehab.metrics import dtw
-from anmrehab.report.figures import CurveFigure, Grid, HeatmapFigure, ScatterFigure
+from anmrehab.report.figures import CurveFigure, ScatterFigure
 from anmrehab.report.figures import ScatterSeries as Series
 from anmrehab.report.tables import Column, Table
 
@@ -154,27 +153,15 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         t.findings = _findings(t)
         out.append(t)
         names = groups[k]
-        labels = [world.label(n) for n in names]
-        ours_r, paper_r = rank_grids(summ, names, names, "first", "paper_first_cycle_dtw")
-        cells = int(np.isfinite(ours_r).sum())
         heat.append(
-            HeatmapFigure(
+            rank_heatmap(
                 f"table{no}_grid",
                 f"Table {no}: DTW after the first cycle on the new {k}-DOF target, ranked",
-                [
-                    Grid("ours (median over seeds)", labels, labels, ours_r, fmt=".3g"),
-                    Grid("the paper's", labels, labels, paper_r, fmt=".3g"),
-                ],
-                colorbar=f"rank of the first-cycle DTW (1 = lowest of {cells})",
-                caption="Rows: the movement learned first; columns: the movement switched to. "
-                "Each cell is the rank of its DTW among the table's cells, ours and the paper's "
-                "on one scale (raw DTWs are in different units).",
-                table=f"table{no}",
-                shared=True,
-                vmin=1,
-                vmax=max(cells, 2),
+                summ, names, names, ours="first", paper="paper_first_cycle_dtw",
+                what="first-cycle DTW",
+                caption="Rows: the movement learned first; columns: the movement switched to.",
             )
-        )
+        )  # fmt: skip
         per_point = 100 / world.N_POINTS
         scatter.append(
             Series(

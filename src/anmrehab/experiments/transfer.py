@@ -32,6 +32,7 @@ from anmrehab.experiments.common import (
     record_of,
     summarise,
     transfer_columns,
+    transfer_wins,
 )
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
@@ -236,11 +237,8 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
 def _findings(summ: pd.DataFrame, ps: pd.DataFrame, n: int, total: int) -> list[str]:
     if summ.empty:
         return []
-    k = len(ps)
     out = [
-        f"Transfer gives the lower DTW at cycle 1 in {int(ps['wins_1'].sum())} of {k} "
-        f"(target, seed) pairs, at cycle {n} in {int(ps['wins_n'].sum())}, and against a run "
-        f"from scratch of {total} cycles in {int(ps['wins_total'].sum())}.",
+        transfer_wins(ps, n, total, "(target, seed) pairs"),
         f"The median rate at cycle 1 is {summ['rate_1'].median():.1f} % for us and "
         f"{summ['paper_improvement_rate_1_pct'].median():.1f} % in the paper; at cycle {n}, "
         f"{summ['rate_n'].median():.1f} % for us and "

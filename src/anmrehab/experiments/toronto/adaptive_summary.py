@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from anmrehab.data.trsp import N_POINTS
-from anmrehab.experiments.common import band, paper_frame, record_of, summarise
+from anmrehab.experiments.common import band, paper_frame, record_of, summarise, transfer_wins
 from anmrehab.experiments.framework.history import stage_history
 from anmrehab.experiments.toronto.data import TorontoData
 from anmrehab.experiments.toronto.runs import ADAPTIVE, ADAPTIVE_TABLES, rep_key, win_counts
@@ -89,12 +89,8 @@ def summary_table(reps: pd.DataFrame, mems: pd.DataFrame, n: int) -> Table:
 def _summary_findings(mems: pd.DataFrame, n: int) -> list[str]:
     if mems.empty:
         return []
-    k = len(mems)
     return [
-        f"Over all four movements and arms, transfer gives the lower DTW at cycle 1 in "
-        f"{int(mems['wins_1'].sum())} of {k} (member, seed) pairs, at cycle {n} in "
-        f"{int(mems['wins_n'].sum())}, and against {2 * n} cycles from scratch in "
-        f"{int(mems['wins_total'].sum())}."
+        transfer_wins(mems, n, 2 * n, "(member, seed) pairs", "Over all four movements and arms, ")
     ]
 
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pandas as pd
 
 from anmrehab.data.trsp import N_POINTS
-from anmrehab.experiments.common import TRANSFER_MEASURES, paper_frame, summarise
+from anmrehab.experiments.common import TRANSFER_MEASURES, paper_frame, summarise, transfer_wins
 from anmrehab.experiments.toronto.runs import keys_as_text, win_counts
 from anmrehab.experiments.verdicts import same_winner, verdict, within_spread
 from anmrehab.report.tables import Column, Table
@@ -232,12 +232,7 @@ def _member_notes(n: int) -> list[str]:
 def _member_findings(mm: pd.DataFrame, summ: pd.DataFrame, n: int) -> list[str]:
     if mm.empty:
         return []
-    k = len(mm)
-    out = [
-        f"Transfer gives the lower DTW at cycle 1 in {int(mm['wins_1'].sum())} of {k} "
-        f"(member, seed) pairs, at cycle {n} in {int(mm['wins_n'].sum())}, and against "
-        f"{2 * n} cycles from scratch in {int(mm['wins_total'].sum())}."
-    ]
+    out = [transfer_wins(mm, n, 2 * n, "(member, seed) pairs")]
     paper = pd.to_numeric(summ["paper_improvement_rate_1_pct"], errors="coerce").dropna()
     out.append(
         f"The median rate at cycle 1 is {mm['rate_1'].median():.1f} % for us and "

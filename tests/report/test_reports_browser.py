@@ -10,6 +10,7 @@ from outside the machine. The screenshots are saved for a person to look at (and
 ``$ANMREHAB_SCREENSHOTS``, if set). Skips where Chromium is missing, except in CI.
 """
 
+import json
 import os
 import shutil
 from pathlib import Path
@@ -21,6 +22,7 @@ from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.experiments import compare, reproduce
 from anmrehab.experiments.toronto import load_or_synthesize, prepare, reproduce_toronto
 from anmrehab.parallel import SerialExecutor
+from anmrehab.report.document import fmt_seconds
 from anmrehab.report.index import write_index
 from tests.browser import LOCAL_SCHEMES, PAGE_CHECKS, load_page, require_chromium
 
@@ -91,3 +93,13 @@ def test_the_synthetic_pages_say_so(results):
     for page in PAGES.values():
         if page != "index.html":
             assert f"href='{page}'" in index, page
+
+
+@pytest.mark.parametrize("name", ["world", "toronto", "compare_world", "compare_toronto"])
+def test_the_header_wall_time_is_the_manifests(results, name):
+    folder = (results / PAGES[name]).parent
+    manifest = json.loads((folder / "manifest.json").read_text())
+    md = (folder / PAGES[name].rsplit("/", 1)[1].replace(".html", ".md")).read_text()
+    line = next(x for x in md.splitlines() if x.startswith("- Runs:"))
+    assert f"wall time {fmt_seconds(manifest['wall_time_s'])}," in line, line
+    assert "1 seeds" not in md and "2 seeds" in md

@@ -44,6 +44,7 @@ from anmrehab.experiments.common import (
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
 from anmrehab.experiments.verdicts import ranks_agree, verdict, within_spread
+from anmrehab.report.document import plural
 from anmrehab.report.tables import Column, Table
 
 __all__ = ["EXPERIMENT", "specs", "tables"]
@@ -292,7 +293,7 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         description=(
             f"Chains 4 → 3 → 2 → 1 DOF: each stage's input is the higher-DOF movement, its "
             f"target a lower-DOF one, and it starts from the state the previous stage reached; "
-            f"{c} cycles per stage, {len(seeds)} seeds."
+            f"{c} cycles per stage, {plural(len(seeds), 'seed')}."
         ),
         tables=out,
         figures=figures,

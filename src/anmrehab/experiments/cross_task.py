@@ -30,6 +30,7 @@ from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
 from anmrehab.experiments.verdicts import ranks_agree, verdict
 from anmrehab.metrics import dtw
+from anmrehab.report.document import plural
 from anmrehab.report.figures import CurveFigure, ScatterFigure
 from anmrehab.report.figures import ScatterSeries as Series
 from anmrehab.report.tables import Column, Table
@@ -193,7 +194,7 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
             f"Each 1-, 2- and 3-DOF movement is learned for {scale.cross_source_cycles} "
             f"cycles (its own trajectory as input), then switched to every other movement "
             f"of the same DOF; we read the DTW after {scale.cross_cycles} cycle. "
-            f"{len(seeds)} seeds."
+            f"{plural(len(seeds), 'seed')}."
         ),
         tables=out,
         figures=figures,

@@ -29,6 +29,7 @@ from anmrehab.experiments.framework.history import at_cycle
 from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
 from anmrehab.experiments.verdicts import ranks_agree, verdict, within_spread
+from anmrehab.report.document import plural
 from anmrehab.report.figures import BarFigure, BarSeries, CurveFigure, Panel
 from anmrehab.report.tables import Column, Table
 
@@ -218,7 +219,7 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         description=(
             f"Each of the {len(summ)} movements is learned from scratch, with the seed's "
             f"random movement as input, for {f} cycles, and read at cycle {r} "
-            f"({len(seeds)} seeds)."
+            f"({plural(len(seeds), 'seed')})."
         ),
         tables=[t3],
         figures=[_curves(records, scale, seeds, summ), _rate_bars(summ, r)],
@@ -281,7 +282,7 @@ def _curves(records: dict, scale: WorldScale, seeds: list[int], summ: pd.DataFra
     return CurveFigure(
         id="table3_curves",
         title=f"Table 3, perpetual learning: best DTW per cycle "
-        f"(median and IQR over {len(seeds)} seeds)",
+        f"(median and IQR over {plural(len(seeds), 'seed')})",
         panels=panels,
         ncols=4,
         sharey=False,

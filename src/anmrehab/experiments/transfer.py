@@ -38,6 +38,7 @@ from anmrehab.experiments.framework.spec import RunSpec, Stage
 from anmrehab.experiments.scales import WorldScale
 from anmrehab.experiments.verdicts import same_winner, verdict, within_spread
 from anmrehab.metrics import dtw
+from anmrehab.report.document import plural
 from anmrehab.report.figures import BarFigure, BarSeries, CurveFigure, Panel
 from anmrehab.report.tables import Column, Table
 
@@ -227,7 +228,7 @@ def tables(records: dict, scale: WorldScale, seeds: list[int]) -> ExperimentResu
         description=(
             f"The 4-DOF movement is learned for {src_n} cycles; its state then starts each of "
             f"the other {len(summ)} movements, which learn {n} cycles. The same input (the "
-            f"seed's random movement) throughout; {len(seeds)} seeds."
+            f"seed's random movement) throughout; {plural(len(seeds), 'seed')}."
         ),
         tables=[t8],
         figures=[_curves(records, scale, seeds, summ), _bars(summ, n, total)],

@@ -21,6 +21,7 @@ from anmrehab.experiments.compare.common import (
     ratio,
 )
 from anmrehab.experiments.framework.plan import RunPlan
+from anmrehab.report.document import plural
 from anmrehab.report.tables import Column, Table
 
 __all__ = ["progressive_frame", "progressive_table", "transfer_frame", "transfer_table"]
@@ -86,7 +87,7 @@ def transfer_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataFram
     t = per_learner_table(
         "compare_transfer",
         f"Transfer (Table 8 design): warm start from the 4-DOF movement against cold start, "
-        f"every learner ({len(tf.target.unique())} targets × {len(p.seeds)} seeds)",
+        f"every learner ({len(tf.target.unique())} targets × {plural(len(p.seeds), 'seed')})",
         summ,
         tf,
         [
@@ -169,7 +170,7 @@ def progressive_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataF
     t = per_learner_table(
         f"compare_{p.context.suite}_progressive",
         f"Progressive against direct learning (Tables 22–23 design), every learner, at equal "
-        f"total evaluations ({len(p.context.pairs)} pairs × {len(p.seeds)} seeds)",
+        f"total evaluations ({len(p.context.pairs)} pairs × {plural(len(p.seeds), 'seed')})",
         summ,
         pf,
         columns,

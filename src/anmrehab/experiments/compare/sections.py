@@ -8,6 +8,7 @@ from anmrehab.experiments.compare.design_tables import progressive_table, transf
 from anmrehab.experiments.compare.figures import learner_bars, world_curves
 from anmrehab.experiments.compare.world_tables import world_tables
 from anmrehab.experiments.framework.plan import RunPlan
+from anmrehab.report.document import plural
 
 __all__ = ["results"]
 
@@ -30,7 +31,7 @@ def results(p: RunPlan, records: dict) -> list[ExperimentResult]:
                 description=(
                     f"Every learner on {what}, from scratch, with "
                     f"{int(wf['budget'].max()):,} fitness evaluations ({b} per ANM cycle); "
-                    f"{len(p.seeds)} seeds."
+                    f"{plural(len(p.seeds), 'seed')}."
                 ),
                 tables=world_tabs,
                 figures=world_curves(p, records, wf),

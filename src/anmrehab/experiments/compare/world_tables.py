@@ -22,6 +22,7 @@ from anmrehab.experiments.compare.common import (
     ratio,
 )
 from anmrehab.experiments.framework.plan import RunPlan
+from anmrehab.report.document import plural
 from anmrehab.report.tables import Column, Table
 
 __all__ = ["CHECKPOINTS", "world_frame", "world_tables"]
@@ -98,7 +99,8 @@ def world_tables(p: RunPlan, records: dict) -> tuple[list[Table], pd.DataFrame]:
     n_pts = points(p.context.suite)
     head = per_learner_table(
         f"compare_{p.context.suite}_summary",
-        f"Final DTW after {budget:,} fitness evaluations, every learner ({len(p.seeds)} seeds)",
+        f"Final DTW after {budget:,} fitness evaluations, every learner "
+        f"({plural(len(p.seeds), 'seed')})",
         summ,
         wf,
         [

@@ -54,6 +54,7 @@ from anmrehab.experiments.toronto.runs import (
 )
 from anmrehab.experiments.toronto.scales import TorontoScale
 from anmrehab.metrics import dtw
+from anmrehab.report.document import plural
 
 __all__ = ["EXPERIMENT", "PAPER_TABLES", "specs", "tables"]
 
@@ -190,7 +191,7 @@ def tables(
         f"Per movement and arm, the healthy participants' normal movements are clustered "
         f"(Fig. 12); each cluster's representative learns its LnFwr compensatory → normal "
         f"movement from scratch for {n} cycles, and each other member learns its own with "
-        f"and without the representative's state. {len(seeds)} seeds; bounds: "
+        f"and without the representative's state. {plural(len(seeds), 'seed')}; bounds: "
         f"`{data.bounds_scope}`."
     )
     figures = [

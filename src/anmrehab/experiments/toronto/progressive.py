@@ -56,6 +56,7 @@ from anmrehab.experiments.toronto.runs import (
 )
 from anmrehab.experiments.toronto.scales import TorontoScale
 from anmrehab.rehab.progressive import interpolate_stages, split_budget, stage_names
+from anmrehab.report.document import plural
 from anmrehab.report.tables import Table
 
 __all__ = ["EXPERIMENT", "PAPER_TABLES", "specs", "tables"]
@@ -305,8 +306,8 @@ def tables(
             f"The left-arm representatives' compensatory → normal task, learned in one stage "
             f"(adaptive) or through {k} interpolated intermediate trajectories ({k + 1} "
             f"stages, progressive; stage input `{PAPER_INPUT}` as in the paper), under the same "
-            f"{n} cycles and each until it stops improving ({rule(scale)}). {len(seeds)} "
-            f"seeds."
+            f"{n} cycles and each until it stops improving ({rule(scale)}). "
+            f"{plural(len(seeds), 'seed').capitalize()}."
         ),
         tables=out,
         figures=[

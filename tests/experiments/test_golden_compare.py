@@ -94,7 +94,8 @@ def test_the_best_dtw_along_the_budget(tables):
     # the ANM against random search (of 2): after 1 evaluation 12 < 14 but 20 > 16 → 1; after
     # 2: 10 < 13, 18 > 15 → 1; after 3: 9 < 11, 15 > 14 → 1; after 6: 5 < 6, 8 > 7 → 1
     assert t.findings[0] == (
-        "ANM lower than random search in (of 2): 1 at 1, 1 at 2, 1 at 3, 1 at 6 evaluations."
+        "Against random search, the ANM is lower in this many of the 2 (task, seed) pairs: "
+        "1 after 1, 1 after 2, 1 after 3, 1 after 6 evaluations."
     )
 
 

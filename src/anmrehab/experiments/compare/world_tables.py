@@ -199,10 +199,10 @@ def _budget_table(p: RunPlan, records: dict, wf: pd.DataFrame) -> Table | None:
         x = per[per.learner == name].set_index(["task", "seed"])
         both = anm.index.intersection(x.index)
         wins = [f"{int((anm.loc[both, c] < x.loc[both, c]).sum())}" for c in cols]
+        steps = ", ".join(f"{w} after {e:,}" for w, e in zip(wins, evals, strict=True))
         lines.append(
-            f"ANM lower than {LABELS[name]} in (of {len(both)}): "
-            + ", ".join(f"{w} at {e:,}" for w, e in zip(wins, evals, strict=True))
-            + " evaluations."
+            f"Against {LABELS[name]}, the ANM is lower in this many of the {len(both)} (task, "
+            f"seed) pairs: {steps} evaluations."
         )
     summ.insert(1, "label", [LABELS[n] for n in summ["learner"]])
     return per_learner_table(

@@ -55,8 +55,9 @@ OURS_AND_PAPER = (
 
 #: The reading note on where a table's other columns are.
 MORE_COLUMNS = (
-    "Each table shows the columns its findings quote; 'More columns' under it opens the others, "
-    "and its CSV (linked there) holds every column, its _seeds.csv every seed."
+    "On the HTML page each table shows the columns its findings quote, and 'More columns' under "
+    "it opens the others; the Markdown tables and each table's CSV hold every column, its "
+    "_seeds.csv every seed."
 )
 
 

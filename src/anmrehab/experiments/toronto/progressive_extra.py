@@ -73,11 +73,7 @@ def columns(k: int, mode: str, n: int) -> list[Column]:
     cols = [
         Column("first DTW", "first", "paper_first", paper_header="First", dtw=True),
         Column(
-            "DTW after (to the normal movement)",
-            "after",
-            "paper_after",
-            paper_header="After",
-            dtw=True,
+            "DTW after (normal movement)", "after", "paper_after", paper_header="After", dtw=True
         ),
         Column("improvement rate, %", "rate", "paper_improvement_rate_pct", fmt=".1f"),
         Column("cycles", "cycles", fmt=".0f"),
@@ -87,10 +83,12 @@ def columns(k: int, mode: str, n: int) -> list[Column]:
         for j in range(2, k + 2)
     ]
     if mode == "until":
-        cols.append(Column("direct run of the same cycles", "direct_same_cycles", dtw=True))
+        cols.append(
+            Column("direct run of the same cycles", "direct_same_cycles", dtw=True, detail=True)
+        )
         cols.append(
             Column(
-                "progressive lower than same-cycles direct",
+                "progressive lower than a direct run of as many cycles",
                 "wins_vs_same_cycles",
                 spread=False,
                 fmt="",
@@ -98,9 +96,7 @@ def columns(k: int, mode: str, n: int) -> list[Column]:
         )
     cols.append(
         Column(
-            "progressive lower than adaptive"
-            if mode == "fixed"
-            else "progressive lower than adaptive (until done)",
+            "progressive lower than adaptive",
             "wins_vs_adaptive",
             spread=False,
             fmt="",

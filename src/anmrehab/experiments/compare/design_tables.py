@@ -21,6 +21,7 @@ from anmrehab.experiments.compare.common import (
     ratio,
 )
 from anmrehab.experiments.framework.plan import RunPlan
+from anmrehab.report.document import plural
 from anmrehab.report.tables import Column, Table
 
 __all__ = ["progressive_frame", "progressive_table", "transfer_frame", "transfer_table"]
@@ -78,14 +79,15 @@ def transfer_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataFram
     findings = []
     for _, r in summ.iterrows():
         findings.append(
-            f"{r['label']}: warm beats cold at {n_t:,} evaluations in {r['warm_wins']} "
-            f"(target, seed) pairs and cold at {n_s:,} in {r['warm_wins_total']}; median "
-            f"warm {r['warm_c']:.3f}×, cold {r['cold_c']:.3f}× the best constant."
+            f"For {r['label']}, a warm start ends lower than a cold one at {n_t:,} evaluations "
+            f"in {r['warm_wins']} (target, seed) pairs, and lower than a cold one at {n_s:,} in "
+            f"{r['warm_wins_total']}; the median warm DTW is {r['warm_c']:.3f} times the best "
+            f"constant's, the cold {r['cold_c']:.3f}."
         )
     t = per_learner_table(
         "compare_transfer",
         f"Transfer (Table 8 design): warm start from the 4-DOF movement against cold start, "
-        f"every learner ({len(tf.target.unique())} targets × {len(p.seeds)} seeds)",
+        f"every learner ({len(tf.target.unique())} targets × {plural(len(p.seeds), 'seed')})",
         summ,
         tf,
         [
@@ -150,8 +152,9 @@ def progressive_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataF
     summ["evals"] = [int(g.get_group(n)["evals_direct"].median()) for n in summ["learner"]]
     summ.insert(1, "label", [LABELS[n] for n in summ["learner"]])
     findings = [
-        f"{r['label']}: progressive ends lower than direct in {r['wins']} (pair, seed) "
-        f"runs; median {r['progressive_c']:.3f}× against {r['direct_c']:.3f}× the best constant."
+        f"For {r['label']}, progressive learning ends lower than direct in {r['wins']} "
+        f"(pair, seed) runs; the median DTW is {r['progressive_c']:.3f} times the best "
+        f"constant's against {r['direct_c']:.3f} for direct."
         for _, r in summ.iterrows()
     ]
     pairs = ", ".join(x["name"] for x in p.context.pairs)
@@ -167,7 +170,7 @@ def progressive_table(p: RunPlan, records: dict) -> tuple[Table | None, pd.DataF
     t = per_learner_table(
         f"compare_{p.context.suite}_progressive",
         f"Progressive against direct learning (Tables 22–23 design), every learner, at equal "
-        f"total evaluations ({len(p.context.pairs)} pairs × {len(p.seeds)} seeds)",
+        f"total evaluations ({len(p.context.pairs)} pairs × {plural(len(p.seeds), 'seed')})",
         summ,
         pf,
         columns,

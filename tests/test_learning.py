@@ -274,4 +274,5 @@ def test_cli_init_with_a_checkpoint_that_does_not_fit(tmp_path, files, capsys):
         "--init",
         str(tmp_path / "src" / "checkpoint.npz"),
     )
-    assert code == 2 and "do not split into 4 equal groups" in err and "Traceback" not in err
+    assert code == 2 and "this checkpoint is for another task" in err and "Traceback" not in err
+    assert "use --task cartesian" in err and err.count("\n") == 1

@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from anmrehab.errors import MissingExtraError, OptionError
+from anmrehab.errors import ClusterError, MissingExtraError, OptionError
 from anmrehab.experiments import reproduce
 from anmrehab.parallel import (
     DaskExecutor,
@@ -60,7 +60,7 @@ def test_unreachable_scheduler_fails_fast():
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     t0 = time.monotonic()
-    with pytest.raises(OptionError, match="cannot reach"):
+    with pytest.raises(ClusterError, match="nothing listens there"):
         DaskExecutor(f"tcp://127.0.0.1:{port}", connect_timeout=2)
     assert time.monotonic() - t0 < 10
 

@@ -48,3 +48,14 @@ class DatasetError(AnmRehabError):
 
 class MissingExtraError(AnmRehabError, ImportError):
     """An optional dependency is not installed; the message names the extra to install."""
+
+
+class ClusterError(AnmRehabError):
+    """A cluster (Dask scheduler or workers) failed or is not what was asked for.
+
+    ``resumable`` is True when the finished runs are kept and the same command, run again,
+    resumes where it stopped."""
+
+    def __init__(self, message: str, *, resumable: bool = False):
+        self.resumable = resumable
+        super().__init__(message)

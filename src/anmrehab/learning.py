@@ -30,15 +30,23 @@ from pathlib import Path
 
 from anmrehab import __version__
 from anmrehab.anm import ANM, ANMParams
+from anmrehab.anm.checkpoint import read_meta
+from anmrehab.anm.memory import memory_estimate
 from anmrehab.atomic import atomic_write_json, atomic_write_text
+from anmrehab.data.reading import check_input_file
 from anmrehab.data.trajectory import Trajectory, read_csv, write_csv
-from anmrehab.errors import OptionError
+from anmrehab.errors import CheckpointError, OptionError
+from anmrehab.folders import check_output, check_resume, make_output
 from anmrehab.metrics import improvement_rate
 from anmrehab.report.plots import plot_learning
+from anmrehab.resources import check_memory
 from anmrehab.tasks import make_task
 
-__all__ = ["RunResult", "default_params", "learn_run", "resume_run"]
+__all__ = ["COMMAND", "RunResult", "check_fits", "default_params", "learn_run", "resume_run"]
 
+COMMAND = "anmrehab learn"
+#: The largest checkpoint ``--init`` reads (the paper's configuration saves about 100 KiB).
+MAX_CHECKPOINT_BYTES = 1 << 30
 RUN_JSON = "run.json"
 CHECKPOINT = "checkpoint.npz"
 
@@ -66,15 +74,18 @@ class RunResult:
 
 
 class _DeferredInterrupt:
-    """Turn SIGINT into a flag checked between cycles (main thread only)."""
+    """Turn SIGINT (Ctrl-C) and SIGTERM (``kill``) into a flag checked between cycles (main
+    thread only)."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
     def __init__(self):
         self.hit = False
-        self._old = None
+        self._old = {}
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
-            self._old = signal.signal(signal.SIGINT, self._handler)
+            self._old = {s: signal.signal(s, self._handler) for s in self.SIGNALS}
         return self
 
     def _handler(self, signum, frame):
@@ -83,8 +94,8 @@ class _DeferredInterrupt:
         self.hit = True
 
     def __exit__(self, *exc):
-        if self._old is not None:
-            signal.signal(signal.SIGINT, self._old)
+        for signum, handler in self._old.items():
+            signal.signal(signum, handler)
         return False
 
 
@@ -124,6 +135,45 @@ def _write_outputs(out: Path, anm: ANM, meta: dict, *, plot: bool) -> None:
         )
 
 
+def check_fits(params: ANMParams, task) -> None:
+    """Refuse, before any array is made, a learner too large for this machine's memory."""
+    check_memory(
+        memory_estimate(params, task.input_points.shape[0], task.n_out),
+        what=f"learning with neurons_per_subnet={params.neurons_per_subnet}, n_subnets="
+        f"{params.n_subnets}, grid={params.grid}, tail_steps={params.tail_steps} on "
+        f"{task.n_out} points",
+        fix="lower those parameters (--set NAME=VALUE) or use shorter trajectories",
+    )
+
+
+def _init_params(init, kind: str, task) -> ANMParams:
+    """The parameters of checkpoint ``init``, after checking it can start a ``kind`` task."""
+    try:
+        check_input_file(init, max_bytes=MAX_CHECKPOINT_BYTES, raise_with="give another one")
+    except ValueError as exc:
+        raise CheckpointError(f"--init {init}: {exc}") from None
+    stored = ANMParams.from_dict(read_meta(init)["params"])
+    beside = Path(init).parent / RUN_JSON
+    try:
+        saved_kind = json.loads(beside.read_text()).get("task") if beside.is_file() else None
+    except (OSError, ValueError, AttributeError):
+        saved_kind = None
+    if saved_kind not in (None, kind):
+        why = f"a {saved_kind} run, by the {RUN_JSON} beside it"
+    elif stored.neurons_per_subnet % task.n_groups:
+        why = (
+            f"its {stored.neurons_per_subnet} neurons per subnet do not split into this {kind} "
+            f"task's {task.n_groups} output groups"
+        )
+    else:
+        return stored
+    other = saved_kind or ("cartesian" if kind == "arm" else "arm")
+    raise CheckpointError(
+        f"--init {init}: this checkpoint is for another task ({why}); a checkpoint starts "
+        f"only a task of its own kind: use --task {other}, or a checkpoint of {'an' if kind == 'arm' else 'a'} {kind} run"
+    )
+
+
 def _finite(x):
     return None if x is None or not math.isfinite(x) else float(x)
 
@@ -141,28 +191,34 @@ def learn_run(
     progress: Callable[[int, int, float, float], None] | None = None,
     checkpoint_every: int = 200,
     plot: bool = True,
+    max_rows: int | None = None,
+    force: bool = False,
 ) -> RunResult:
     """Learn ``target`` from ``input`` for ``cycles`` cycles and write the run folder ``out``.
 
     With ``init`` (a checkpoint path) the learner starts from that saved state on this task:
     transfer learning. ``progress(cycle, total, best_dtw, cycles_per_second)`` is called after
-    each cycle.
+    each cycle. Before any work the folder is checked (:func:`anmrehab.folders.check_output`:
+    ``force`` writes into a folder holding other files), the inputs are read (at most
+    ``max_rows`` rows each) and the learner's memory is estimated (:func:`check_fits`).
     """
     if cycles < 1:
         raise OptionError(f"--cycles must be ≥ 1, got {cycles}")
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise OptionError(f"--out {out} exists and is not a folder")
+    out = check_output(out, COMMAND, force=force)
     if (out / RUN_JSON).exists():
         raise OptionError(
-            f"{out} already holds a run; use --resume {out} to continue it, or choose another --out"
+            f"--out {out}: already holds a run; continue it with --resume {out}, or give "
+            f"another --out folder"
         )
-    inp = read_csv(input_path)
-    tgt = read_csv(target_path)
+    inp = read_csv(input_path, max_rows=max_rows)
+    tgt = read_csv(target_path, max_rows=max_rows)
     task = make_task(kind, inp, tgt, name=Path(target_path).stem)
     if init is not None:
+        stored = _init_params(init, kind, task)
+        check_fits(stored, task)
         anm = ANM.load(init, task, params, transfer=True)
     else:
+        check_fits(params or default_params(kind), task)
         anm = ANM(task, params or default_params(kind), seed=seed)
     carry = anm.state.carry_over[-1][1] if anm.state.carry_over else None
     meta = {
@@ -189,7 +245,7 @@ def learn_run(
             "processor": platform.machine(),
         },
     }
-    out.mkdir(parents=True, exist_ok=True)
+    make_output(out)
     return _drive(anm, out, meta, progress, checkpoint_every, plot)
 
 
@@ -200,25 +256,29 @@ def resume_run(
     progress: Callable[[int, int, float, float], None] | None = None,
     checkpoint_every: int = 200,
     plot: bool = True,
+    max_rows: int | None = None,
 ) -> RunResult:
-    """Continue the run in folder ``out`` (interrupted, or done and extended with ``cycles``)."""
-    out = Path(out)
-    if not (out / RUN_JSON).is_file():
-        raise OptionError(f"--resume {out}: no {RUN_JSON} there; is it a run folder?")
+    """Continue the run in folder ``out`` (interrupted, or done and extended with ``cycles``);
+    the folder must be one :func:`learn_run` wrote, and writable."""
+    out = check_resume(out, COMMAND)
     try:
         meta = json.loads((out / RUN_JSON).read_text())
-    except json.JSONDecodeError as exc:
-        raise OptionError(f"{out / RUN_JSON} is not valid JSON ({exc.msg})") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise OptionError(
+            f"--resume {out}: {RUN_JSON} is unreadable ({getattr(exc, 'msg', exc)}); the run "
+            f"cannot be continued: start a new one with --out"
+        ) from None
     if cycles is not None:
         if cycles < meta["cycles_done"]:
             raise OptionError(
                 f"--cycles {cycles} is fewer than the {meta['cycles_done']} already done"
             )
         meta["cycles"] = int(cycles)
-    inp = read_csv(meta["input"])
-    tgt = read_csv(meta["target"])
+    inp = read_csv(meta["input"], max_rows=max_rows)
+    tgt = read_csv(meta["target"], max_rows=max_rows)
     task = make_task(meta["task"], inp, tgt, name=Path(meta["target"]).stem, warn=False)
     params = ANMParams.from_dict(meta["params"])
+    check_fits(params, task)
     anm = ANM.load(out / CHECKPOINT, task, params)
     if anm.state.cycle - meta["start_cycle"] != meta["cycles_done"]:
         meta["cycles_done"] = anm.state.cycle - meta["start_cycle"]

@@ -13,22 +13,32 @@ its item, in whatever order they finish:
 - :class:`ProcessExecutor`: a local pool of worker processes (the default: all cores). Workers
   are forked from a clean ``forkserver`` process, never from the caller, whose threads (a
   progress bar, say) could otherwise be copied mid-lock.
-- :class:`DaskExecutor`: a Dask distributed cluster (``scheduler="tcp://HOST:PORT"``). Dask is
-  the engine; it is imported only here, and a missing install raises
-  :class:`~anmrehab.errors.MissingExtraError` naming the extra to install.
+- :class:`~anmrehab.cluster.DaskExecutor`: a Dask distributed cluster
+  (``scheduler="tcp://HOST:PORT"``), with its faults turned into one clear error
+  (:mod:`anmrehab.cluster`).
+
+**Processes die with their caller.** A local worker watches the process that started the pool
+(a pidfd where Linux has one, else a poll every second) and exits at once when it ends, be it
+``kill -9``; the ``forkserver`` and multiprocessing's resource tracker then end too, as they
+stay up only while a worker holds their pipes. On an error or Ctrl-C the pool's running runs
+are terminated rather than waited for (a run is pure: resuming computes it again).
 """
 
 from __future__ import annotations
 
 import multiprocessing as mp
 import os
-import re
+import select
 import signal
+import threading
+import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any
 
-from anmrehab.errors import MissingExtraError, OptionError
+from anmrehab.cluster import DaskExecutor, parse_scheduler
+from anmrehab.errors import OptionError
+from anmrehab.resources import available_cores, cap_workers
 
 __all__ = [
     "DaskExecutor",
@@ -39,24 +49,6 @@ __all__ = [
     "make_executor",
     "parse_scheduler",
 ]
-
-#: Seconds to wait for a Dask scheduler to answer before giving up with a clear error.
-CONNECT_TIMEOUT_S = 5.0
-#: Seconds to wait for a reachable Dask scheduler to have at least one worker.
-WORKER_TIMEOUT_S = 15.0
-
-_ADDRESS = re.compile(
-    r"^(?P<proto>tcp|tls)://(?P<host>\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.\-]+)"
-    r":(?P<port>\d{1,5})/?$"
-)
-
-
-def available_cores() -> int:
-    """Cores this process may run on (its CPU affinity where the OS tells it)."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not Linux
-        return max(1, os.cpu_count() or 1)
 
 
 class Executor:
@@ -69,6 +61,8 @@ class Executor:
     description: str = "executor"
     #: How many items can run at once.
     workers: int = 1
+    #: Whether the items run on this machine (its memory and cores are what they get).
+    local: bool = True
 
     def map_unordered(self, fn: Callable[[Any], Any], items: Iterable) -> Iterator[tuple]:
         raise NotImplementedError
@@ -94,9 +88,39 @@ class SerialExecutor(Executor):
             yield item, fn(item)
 
 
-def _ignore_sigint() -> None:
-    """Worker initializer: Ctrl-C is the caller's to handle; workers finish or are cancelled."""
+# ----------------------------------------------------------------------------- lifetime
+#: Seconds between two checks that the caller is alive, where the system has no pidfd.
+WATCH_INTERVAL_S = 1.0
+
+
+def _watch(pid: int) -> None:
+    """Block until process ``pid`` has ended, then end this process at once."""
+    try:
+        fd = os.pidfd_open(pid)
+    except (AttributeError, OSError):  # not Linux ≥ 5.3: poll instead
+        while True:
+            time.sleep(WATCH_INTERVAL_S)
+            try:
+                os.kill(pid, 0)
+            except ProcessLookupError:
+                break
+            except PermissionError:  # pragma: no cover - the pid was reused by another user
+                break
+    else:
+        select.select([fd], [], [])  # a pidfd becomes readable when its process ends
+    os._exit(EXIT_ORPHANED)
+
+
+#: Exit status of a worker whose caller ended (killed, or exited without closing the pool).
+EXIT_ORPHANED = 70
+
+
+def _worker_start(caller: int) -> None:
+    """Worker initializer. Ctrl-C is the caller's to handle (workers are cancelled or
+    terminated); and a worker ends within a moment of its caller, however the caller ended
+    (``kill -9`` included): a daemon thread waits on the caller's pidfd."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_watch, args=(caller,), name="anmrehab-lifeline", daemon=True).start()
 
 
 class ProcessExecutor(Executor):
@@ -117,7 +141,10 @@ class ProcessExecutor(Executor):
         if method == "forkserver" and preload:
             ctx.set_forkserver_preload(list(preload))
         self._pool = ProcessPoolExecutor(
-            max_workers=self.workers, mp_context=ctx, initializer=_ignore_sigint
+            max_workers=self.workers,
+            mp_context=ctx,
+            initializer=_worker_start,
+            initargs=(os.getpid(),),
         )
 
     def map_unordered(self, fn, items):
@@ -132,89 +159,24 @@ class ProcessExecutor(Executor):
             for fut in pending:
                 fut.cancel()
 
-    def close(self) -> None:
+    def close(self, *, abort: bool = False) -> None:
+        """Shut the pool down; with ``abort`` (an error or Ctrl-C) the running runs are
+        terminated at once rather than waited for (they are recomputed on resume)."""
         pool, self._pool = getattr(self, "_pool", None), None
-        if pool is not None:
-            pool.shutdown(wait=True, cancel_futures=True)
+        if pool is None:
+            return
+        if abort:
+            processes = list((getattr(pool, "_processes", None) or {}).values())
+            pool.shutdown(wait=False, cancel_futures=True)
+            for proc in processes:
+                if proc.is_alive():
+                    proc.terminate()
+            for proc in processes:
+                proc.join(timeout=5)
+        pool.shutdown(wait=True, cancel_futures=True)
 
-
-def parse_scheduler(address: str) -> str:
-    """Check a Dask scheduler address (``tcp://HOST:PORT`` or ``tls://HOST:PORT``).
-
-    Returns it normalised (no trailing slash); raises :class:`OptionError` saying what a valid
-    address looks like.
-    """
-    m = _ADDRESS.match(str(address).strip())
-    if m is None or not 0 < int(m["port"]) < 65536:
-        raise OptionError(
-            f"--scheduler {address!r}: not a Dask scheduler address; give tcp://HOST:PORT "
-            f"(e.g. tcp://127.0.0.1:8786, what `dask scheduler` prints)"
-        )
-    return f"{m['proto']}://{m['host']}:{int(m['port'])}"
-
-
-class DaskExecutor(Executor):
-    """Send items to a Dask distributed cluster: ``Client(address).submit`` / ``as_completed``.
-
-    Raises :class:`OptionError` within :data:`CONNECT_TIMEOUT_S` seconds if the scheduler cannot
-    be reached, and :class:`MissingExtraError` if ``distributed`` is not installed.
-    """
-
-    def __init__(
-        self,
-        address: str,
-        *,
-        connect_timeout: float = CONNECT_TIMEOUT_S,
-        worker_timeout: float = WORKER_TIMEOUT_S,
-    ):
-        address = parse_scheduler(address)
-        try:
-            import distributed
-        except ImportError:
-            raise MissingExtraError(
-                "the Dask executor (--scheduler) needs dask.distributed; install it with "
-                'pip install "anmrehab[dask]"'
-            ) from None
-        self._distributed = distributed
-        try:
-            self._client = distributed.Client(
-                address, timeout=f"{connect_timeout}s", set_as_default=False
-            )
-        except (OSError, TimeoutError) as exc:
-            raise OptionError(
-                f"--scheduler {address}: cannot reach a Dask scheduler there within "
-                f"{connect_timeout:g} s ({type(exc).__name__}); start one with "
-                f"`dask scheduler` and `dask worker {address}`, or check the address"
-            ) from None
-        try:
-            self._client.wait_for_workers(1, timeout=worker_timeout)
-        except (TimeoutError, OSError):
-            self._client.close()
-            raise OptionError(
-                f"--scheduler {address}: the scheduler has no workers after "
-                f"{worker_timeout:g} s; start some with `dask worker {address}`"
-            ) from None
-        self.workers = max(
-            1, sum(w.get("nthreads", 1) for w in self._client.scheduler_info()["workers"].values())
-        )
-        self.description = f"dask ({address}, {self.workers} worker threads)"
-
-    def map_unordered(self, fn, items):
-        items = list(items)
-        futures = [self._client.submit(fn, item, pure=False) for item in items]
-        index = {fut.key: i for i, fut in enumerate(futures)}
-        try:
-            for fut, result in self._distributed.as_completed(
-                futures, loop=self._client.loop, with_results=True
-            ):
-                yield items[index[fut.key]], result
-        finally:
-            self._client.cancel([f for f in futures if not f.done()])
-
-    def close(self) -> None:
-        client, self._client = getattr(self, "_client", None), None
-        if client is not None:
-            client.close()
+    def __exit__(self, exc_type, *exc) -> None:
+        self.close(abort=exc_type is not None)
 
 
 def make_executor(
@@ -234,7 +196,7 @@ def make_executor(
                 "--workers and --scheduler exclude each other: a Dask cluster has its own workers"
             )
         return DaskExecutor(scheduler)
-    n = available_cores() if workers is None else int(workers)
+    n = available_cores() if workers is None else cap_workers(int(workers))
     if n == 1:
         return SerialExecutor()
     return ProcessExecutor(n, preload=preload)

@@ -20,8 +20,8 @@ import numpy as np
 from anmrehab.anm.task import EQ1, EQ2, Sigmoid
 from anmrehab.arm import joints, kinematics
 from anmrehab.data.trajectory import Trajectory, validate_points
-from anmrehab.errors import OptionError, ShapeError
-from anmrehab.metrics import best_constant_dtw, dtw3
+from anmrehab.errors import OptionError, ShapeError, TrajectoryError
+from anmrehab.metrics import best_constant_dtw, check_dtw_range, dtw3
 
 __all__ = ["ArmTask", "CartesianTask", "OutOfRangeWarning", "make_task"]
 
@@ -42,6 +42,12 @@ def _bounds(b, name: str) -> np.ndarray:
         raise ShapeError(
             f"{name}: bounds must be a (2, 3) array [lo, hi] with hi > lo, got {arr.tolist()}"
         )
+    with np.errstate(over="ignore"):
+        if not np.all(np.isfinite(arr[1] - arr[0])):
+            raise TrajectoryError(
+                f"{name}: coordinates near {np.abs(arr).max():.3g} are too large to work with "
+                f"(their spread overflows float64); rescale them, e.g. to metres"
+            )
     return arr
 
 
@@ -59,6 +65,11 @@ class _TargetMixin:
         if not bad.any():
             return None
         return {"points": int(bad.any(axis=1).sum()), "lo": lo.tolist(), "hi": hi.tolist()}
+
+    def _check_scale(self) -> None:
+        """Outputs stay within the input bounds: refuse a target whose DTW to them could
+        overflow (:func:`anmrehab.metrics.check_dtw_range`)."""
+        check_dtw_range(self.target, self.input_bounds, what=f"{self.name} target")
 
     def best_constant_dtw(self) -> float:
         """DTW of the per-axis median of the target (docs/model.md §9): the flat line to beat."""
@@ -90,6 +101,7 @@ class CartesianTask(_TargetMixin):
         self.output_bounds = np.ascontiguousarray(self.bounds.T)
         self.rest = self.input[0].copy()  # a silent axis holds the input's start
         self._buf = np.empty((self.n_out, 3))
+        self._check_scale()
 
     def output(self, seqs: np.ndarray) -> np.ndarray:
         return np.ascontiguousarray(np.asarray(seqs).T)
@@ -125,6 +137,7 @@ class ArmTask(_TargetMixin):
         self.rest = np.asarray(joints.REST_DEG[: joints.N_MOTORS], float)
         self._fk = kinematics.fingertip_motors_nb
         self._buf = np.empty((self.n_out, 3))
+        self._check_scale()
 
     def output(self, seqs: np.ndarray) -> np.ndarray:
         out = np.empty((self.n_out, 3))
@@ -146,8 +159,15 @@ def make_task(kind: str, input, target, *, bounds=None, name: str | None = None,
         if bounds is None:
             both = np.vstack([_points(input, "input"), _points(target, "target")])
             lo, hi = both.min(axis=0), both.max(axis=0)
-            span = np.maximum(hi - lo, 1e-3)
-            bounds = np.stack([lo - 0.1 * span, hi + 0.1 * span])
+            with np.errstate(over="ignore", invalid="ignore"):
+                span = np.maximum(hi - lo, 1e-3)
+                bounds = np.stack([lo - 0.1 * span, hi + 0.1 * span])
+            if not np.all(np.isfinite(bounds)):
+                raise TrajectoryError(
+                    f"{name or 'cartesian'}: coordinates near {np.abs(both).max():.3g} are too "
+                    f"large to work with (their spread overflows float64); rescale them, e.g. "
+                    f"to metres"
+                )
         task = CartesianTask(input, target, bounds, name=name or "cartesian")
     else:
         raise OptionError(f"unknown task kind {kind!r}; use 'arm' or 'cartesian'")

@@ -10,10 +10,12 @@ from pathlib import Path
 from anmrehab.arm import movements
 from anmrehab.arm.plot import plot_angles, plot_world
 from anmrehab.arm.servo import servo_world_dataset
-from anmrehab.atomic import output_folder, unwritable
 from anmrehab.data.trajectory import Trajectory, write_csv
+from anmrehab.folders import check_output, folder_error, make_output
 
-__all__ = ["WorldFiles", "write_world_dataset"]
+__all__ = ["COMMAND", "WorldFiles", "write_world_dataset"]
+
+COMMAND = "anmrehab world"
 
 
 @dataclass
@@ -26,11 +28,15 @@ class WorldFiles:
     written: list[Path] = field(default_factory=list)
 
 
-def write_world_dataset(out, *, servo: bool = False, plot: bool = True) -> WorldFiles:
+def write_world_dataset(
+    out, *, servo: bool = False, plot: bool = True, force: bool = False
+) -> WorldFiles:
     """Write every movement as ``<name>.csv`` (and, with ``plot``, the two figures) to
     ``out``. With ``servo`` the fingertip is recorded through MuJoCo's position actuators
-    instead of the kinematics."""
-    folder = output_folder(out)
+    instead of the kinematics. A folder holding other files is refused unless ``force``
+    (:func:`anmrehab.folders.check_output`)."""
+    check_output(out, COMMAND, force=force)
+    folder = make_output(out)
     deviation = None
     if servo:
         results = servo_world_dataset()
@@ -54,5 +60,5 @@ def write_world_dataset(out, *, servo: bool = False, plot: bool = True) -> World
                 )
             )
     except OSError as exc:
-        raise unwritable(out, exc) from None
+        raise folder_error("--out", out, exc) from None
     return res

@@ -47,17 +47,24 @@ from anmrehab.baselines.controls import (
 )
 from anmrehab.errors import MissingExtraError, OptionError
 
-__all__ = ["CMAES", "isolated_global_rng"]
+__all__ = ["CMAES", "isolated_global_rng", "require_cma"]
 
 
 def _cma():
+    # pycma is a dependency of anmrehab, imported here only because its import takes a second
     try:
         import cma
     except ImportError:
         raise MissingExtraError(
-            'the CMA-ES baseline needs pycma; install it with pip install "anmrehab[baselines]"'
+            "the CMA-ES baseline needs pycma, a dependency of anmrehab that is missing here; "
+            "install it with pip install cma (or reinstall anmrehab)"
         ) from None
     return cma
+
+
+def require_cma() -> None:
+    """Check, before any work, that pycma can be imported (:class:`MissingExtraError`)."""
+    _cma()
 
 
 class _Randn:

@@ -1,15 +1,14 @@
-"""``anmrehab dtw``: the DTW of two trajectory files."""
+"""``anmrehab dtw``: the DTW of two trajectory files (options; the body is
+:mod:`anmrehab.cli.run.dtw`)."""
 
 from __future__ import annotations
 
 import click
 
-from anmrehab.cli.app import cli
-from anmrehab.data.trajectory import read_csv
-from anmrehab.metrics import dtw, fastdtw_build
+from anmrehab.cli.app import command
 
 
-@cli.command("dtw")
+@command("dtw", run="anmrehab.cli.run.dtw:dtw")
 @click.argument("a", metavar="A.csv", type=click.Path(dir_okay=True, path_type=str))
 @click.argument("b", metavar="B.csv", type=click.Path(dir_okay=True, path_type=str))
 @click.option(
@@ -23,24 +22,17 @@ from anmrehab.metrics import dtw, fastdtw_build
     default=None,
     help="FastDTW radius (integer >= 1, default 1); only with --fast.",
 )
-def dtw_command(a: str, b: str, fast: bool, radius: int | None) -> None:
+@click.option(
+    "--max-rows",
+    type=click.IntRange(min=2),
+    default=None,
+    metavar="N",
+    help="Refuse files of more than N rows [default: 20,000, or the variable "
+    "ANMREHAB_MAX_ROWS]; exact DTW takes time N × M.",
+)
+def dtw_command():
     """Print the DTW between two trajectory CSVs (x, y, z per axis, summed; Eq. 3).
 
     Exact DTW by default. With --fast, the paper's FastDTW, an approximation that is never
     below the exact value.
     """
-    if radius is not None and not fast:
-        raise click.UsageError("--radius applies only with --fast")
-    ta, tb = read_csv(a), read_csv(b)
-    if not fast:
-        click.echo(f"DTW (exact): {dtw(ta, tb):.6f}")
-        return
-    radius = 1 if radius is None else radius
-    value = dtw(ta, tb, fast=True, radius=radius)
-    click.echo(f"FastDTW (approximate, radius {radius}): {value:.6f}")
-    if fastdtw_build() == "pure-python":
-        click.echo(
-            "anmrehab: note: fastdtw is the slow pure-Python build, whose values can differ "
-            "from the compiled build's; see docs/metrics.md",
-            err=True,
-        )

@@ -1,28 +1,24 @@
 """``anmrehab trsp``: the Toronto Rehab Stroke Pose data (synth, info, cluster, match).
 
-The work is the library's (:mod:`anmrehab.data.trsp`, :mod:`anmrehab.rehab.outputs`); the
-commands parse their options and lay out what comes back.
+Options here; the bodies are in :mod:`anmrehab.cli.run.trsp`, and the work is the library's
+(:mod:`anmrehab.data.trsp`, :mod:`anmrehab.rehab.outputs`).
 """
 
 from __future__ import annotations
 
-import time
-
 import click
-from rich.console import Console
-from rich.markup import escape
-from rich.table import Table
 
-from anmrehab.atomic import output_folder
-from anmrehab.cli.app import cli
-from anmrehab.data.trsp import load_dataset, normalise_movement, normalise_side
-from anmrehab.data.trsp.inventory import MISSING, dataset_banner, inventory
-from anmrehab.data.trsp.synth import write_synthetic
-from anmrehab.errors import OptionError
-from anmrehab.rehab.outputs import write_clusters, write_match
+from anmrehab.cli.app import command
+from anmrehab.cli.options import force_option, normalised, out_option
+
+_RUN = "anmrehab.cli.run.trsp"
+_METRIC = click.Choice(["euclidean", "dtw"])
+#: Option callbacks: the canonical movement and side names (or a one-line usage error).
+MOVEMENT = normalised("anmrehab.data.trsp.names:normalise_movement")
+SIDE = normalised("anmrehab.data.trsp.names:normalise_side")
 
 
-@cli.group("trsp")
+@click.group("trsp")
 def trsp_group() -> None:
     """The Toronto Rehab Stroke Pose (TRSP) data: inspect, synthesise, cluster, match.
 
@@ -31,91 +27,19 @@ def trsp_group() -> None:
     """
 
 
-def _trsp_write_guard(out: str):
-    """The ``--out`` folder, created if missing (a file there is refused)."""
-    return output_folder(out)
-
-
-def _print_banner(console, banner: str | None) -> None:
-    if banner:
-        console.print(f"[bold red]{escape(banner)}[/]", soft_wrap=True)
-
-
-@trsp_group.command("info")
+@command("info", run=f"{_RUN}:info", group=trsp_group)
 @click.argument("path", metavar="PATH")
 @click.option(
     "--strict",
     is_flag=True,
     help="Stop at the first unreadable trial instead of listing it as a warning.",
 )
-def trsp_info_command(path: str, strict: bool) -> None:
+def trsp_info_command():
     """Show the subjects × tasks of a TRSP folder: frames per trial, gaps and warnings."""
-    inv = inventory(path, strict=strict)
-    ds = inv.dataset
-    console = Console()
-    _print_banner(console, inv.banner)
-
-    def cell(v):
-        return "[red]missing[/]" if v is MISSING else v
-
-    main_table = Table(title=f"Normal movements in {ds.root} (frames per trial, 30 Hz)")
-    comp_table = Table(title="Healthy participants' simulated compensations (frames per trial)")
-    for col in ("subject", "group", "affected"):
-        main_table.add_column(col, no_wrap=True)
-    comp_table.add_column("subject", no_wrap=True)
-    for col in inv.columns:
-        main_table.add_column(col, justify="right", no_wrap=True)
-        comp_table.add_column(f"LnFwr {col}", justify="right", no_wrap=True)
-    for row in inv.normal:
-        main_table.add_row(*row[:3], *(cell(v) for v in row[3:]))
-    for row in inv.compensations:
-        comp_table.add_row(row[0], *(cell(v) for v in row[1:]))
-    console.print(main_table)
-    if inv.repeated:
-        console.print("a+b: the frames of repeated sessions _1 and _2")
-    console.print(comp_table)
-    if inv.others:
-        console.print("other compensations (frames):")
-        for subj, trials in inv.others:
-            line = f"  {subj}: " + ", ".join(f"{label} {n}" for label, n in trials)
-            console.print(line, soft_wrap=True)
-    console.print(
-        f"{len(ds.subjects())} subjects ({len(ds.subjects('healthy'))} healthy, "
-        f"{len(ds.subjects('patient'))} patients), {len(ds)} trials, {inv.n_frames} frames "
-        f"({inv.n_frames / 30 / 60:.1f} min at 30 Hz)",
-        soft_wrap=True,
-    )
-    if inv.unusable:
-        console.print(
-            f"[red]unusable[/] (a subject folder with no readable trial; see the warnings): "
-            f"{', '.join(inv.unusable)}",
-            soft_wrap=True,
-        )
-    if inv.gaps:
-        console.print(
-            "missing: " + "; ".join(f"{s}: {', '.join(g)}" for s, g in inv.gaps.items()),
-            soft_wrap=True,
-        )
-    else:
-        console.print("missing: nothing")
-    if inv.warnings:
-        console.print(f"{len(inv.warnings)} warning(s):")
-        for msg in inv.warnings:
-            console.print(f"  - {escape(msg)}", soft_wrap=True)
-    else:
-        console.print("warnings: none")
-    if inv.banner:
-        console.print("[bold red]SYNTHETIC DATA[/] (see above)")
 
 
-@trsp_group.command("synth")
-@click.option(
-    "--out",
-    "out",
-    required=True,
-    metavar="DIR",
-    help="Folder to write data_new/, SYNTHETIC.json and demographics.csv into.",
-)
+@command("synth", run=f"{_RUN}:synth", group=trsp_group)
+@out_option("Folder to write data_new/, SYNTHETIC.json and demographics.csv into.")
 @click.option(
     "--seed",
     type=click.IntRange(min=0),
@@ -131,54 +55,21 @@ def trsp_info_command(path: str, strict: bool) -> None:
     help="tiny: H01–H04, P01, P04 with short trials (tests); full: the whole cohort.",
 )
 @click.option(
-    "--force", is_flag=True, help="Replace an existing data_new/ (only one marked synthetic)."
+    "--force",
+    is_flag=True,
+    help="Replace an existing data_new/ (only one marked synthetic), and write into a folder "
+    "that holds other files (they are left as they are).",
 )
-def trsp_synth_command(out: str, seed: int, profile: str, force: bool) -> None:
+def trsp_synth_command():
     """Write a synthetic stand-in for the TRSP dataset, in the real layout, marked synthetic."""
-    start = time.perf_counter()
-    target = write_synthetic(out, seed=seed, profile=profile, force=force)
-    ds = load_dataset(target.parent)
-    click.echo(
-        f"SYNTHETIC DATA written to {target} (seed {seed}, profile {profile}): "
-        f"{len(ds.subjects('healthy'))} healthy, {len(ds.subjects('patient'))} patients, "
-        f"{len(ds)} trials in {time.perf_counter() - start:.1f} s; it is not real TRSP data "
-        f"(see {target.parent / 'SYNTHETIC.json'})"
-    )
 
 
-_TRSP_METRIC = click.Choice(["euclidean", "dtw"])
-
-
-def _trsp_normalised(normalise):
-    """A click callback applying ``normalise`` (to each value of a multiple option); its
-    OptionError becomes a one-line usage error. (Choice would print its choices on several
-    lines when a required option is missing.)"""
-
-    def callback(ctx, param, value):
-        try:
-            if isinstance(value, tuple):
-                return tuple(normalise(v) for v in value)
-            return None if value is None else normalise(value)
-        except OptionError as exc:
-            raise click.BadParameter(str(exc), ctx=ctx, param=param) from None
-
-    return callback
-
-
-def _trsp_movement(ctx, param, value):
-    return _trsp_normalised(normalise_movement)(ctx, param, value)
-
-
-def _trsp_side(ctx, param, value):
-    return _trsp_normalised(normalise_side)(ctx, param, value)
-
-
-@trsp_group.command("cluster")
+@command("cluster", run=f"{_RUN}:cluster", group=trsp_group)
 @click.argument("path", metavar="PATH")
-@click.option("--out", "out", required=True, metavar="DIR", help="Folder for CSV, PNG, Markdown.")
+@out_option("Folder for CSV, PNG, Markdown.")
 @click.option(
     "--metric",
-    type=_TRSP_METRIC,
+    type=_METRIC,
     default="euclidean",
     show_default=True,
     help="Distance of two central trajectories: flattened Euclidean norm, or DTW.",
@@ -203,7 +94,7 @@ def _trsp_side(ctx, param, value):
     "movements",
     multiple=True,
     metavar="Fwr_Bck|Sd2Sd_Bck",
-    callback=_trsp_movement,
+    callback=MOVEMENT,
     help="Only this movement (repeatable; default both).",
 )
 @click.option(
@@ -211,62 +102,28 @@ def _trsp_side(ctx, param, value):
     "sides",
     multiple=True,
     metavar="L|R",
-    callback=_trsp_side,
+    callback=SIDE,
     help="Only this arm (repeatable; default both).",
 )
 @click.option("--no-plot", is_flag=True, help="Skip the dendrogram PNGs.")
-def trsp_cluster_command(path, out, metric, method, k, movements, sides, no_plot) -> None:
+@force_option
+def trsp_cluster_command():
     """Cluster healthy participants' central trajectories per movement and arm (Fig. 12)."""
-    ds = load_dataset(path)
-    results, written = write_clusters(
-        ds, out, metric=metric, method=method, k=k, movements=movements, sides=sides,
-        plot=not no_plot,
-    )  # fmt: skip
-    console = Console()
-    _print_banner(console, dataset_banner(ds))
-    table = Table(title=f"Healthy clusters ({metric}, {method} linkage)")
-    table.add_column("task", no_wrap=True)
-    table.add_column("k", justify="right")
-    table.add_column("clusters (representative first)")
-    for r in results:
-        groups = []
-        for c, rep in r.representatives.items():
-            members = [s for s, lab in zip(r.subjects, r.labels) if lab == c and s != rep]
-            groups.append(" ".join([f"{c}: [bold]{rep}[/]", *members]))
-        table.add_row(r.task, str(r.k), "; ".join(groups))
-    console.print(table)
-    console.print(f"wrote {len(written)} files to {out}")
 
 
-@trsp_group.command("match")
+@command("match", run=f"{_RUN}:match", group=trsp_group)
 @click.argument("path", metavar="PATH")
-@click.option("--movement", required=True, metavar="Fwr_Bck|Sd2Sd_Bck", callback=_trsp_movement)
-@click.option("--side", required=True, metavar="L|R", callback=_trsp_side)
+@click.option("--movement", required=True, metavar="Fwr_Bck|Sd2Sd_Bck", callback=MOVEMENT)
+@click.option("--side", required=True, metavar="L|R", callback=SIDE)
 @click.option(
     "--metric",
-    type=_TRSP_METRIC,
+    type=_METRIC,
     default="euclidean",
     show_default=True,
     help="Flattened Euclidean norm (the paper's Euclidean distance), or DTW.",
 )
-@click.option("--out", "out", required=True, metavar="DIR", help="Folder for CSV, PNG, Markdown.")
+@out_option("Folder for CSV, PNG, Markdown.")
 @click.option("--no-plot", is_flag=True, help="Skip the heat-map PNG.")
-def trsp_match_command(path, movement, side, metric, out, no_plot) -> None:
+@force_option
+def trsp_match_command():
     """Distances of each patient to each healthy LnFwr movement (Table 20, Fig. 13)."""
-    ds = load_dataset(path)
-    r, nearest, written = write_match(ds, movement, side, out, metric=metric, plot=not no_plot)
-    console = Console()
-    _print_banner(console, dataset_banner(ds))
-    table = Table(title=f"{r.task}: nearest healthy {r.compensation} movement ({metric})")
-    for col in ("patient", "nearest", "distance", "compared"):
-        table.add_column(col, justify="right" if col in ("distance", "compared") else "left")
-    for _, row in nearest.iterrows():
-        has = row["n_compared"] > 0
-        table.add_row(
-            row["patient"],
-            row["nearest"] if has else "[red]no data[/]",
-            f"{row['distance']:.3f}" if has else "–",
-            str(row["n_compared"]),
-        )
-    console.print(table)
-    console.print(f"wrote {len(written)} files to {out}")

@@ -1,28 +1,16 @@
-"""``anmrehab world``: the Artificial World dataset."""
+"""``anmrehab world``: the Artificial World dataset (options; the body is
+:mod:`anmrehab.cli.run.world`)."""
 
 from __future__ import annotations
 
-import time
-from pathlib import Path
-
 import click
-import numpy as np
-from rich.console import Console
-from rich.table import Table
 
-from anmrehab.arm import movements
-from anmrehab.arm.world_files import write_world_dataset
-from anmrehab.cli.app import cli
+from anmrehab.cli.app import command
+from anmrehab.cli.options import force_option, out_option
 
 
-@cli.command("world")
-@click.option(
-    "--out",
-    "out",
-    required=True,
-    metavar="DIR",
-    help="Folder to write (created if missing; files of the same name are replaced).",
-)
+@command("world", run="anmrehab.cli.run.world:world")
+@out_option("Folder to write (created if missing; files of the same name are replaced).")
 @click.option(
     "--servo",
     is_flag=True,
@@ -30,39 +18,11 @@ from anmrehab.cli.app import cli
     "instead of the kinematics.",
 )
 @click.option("--no-plot", is_flag=True, help="Skip the PNG figures.")
-def world_command(out: str, servo: bool, no_plot: bool) -> None:
+@force_option
+def world_command():
     """Write the Artificial World dataset: the 15 movement combinations, as CSV and figures.
 
     Each CSV (t,x,y,z: 50 fingertip points every 0.3 s) is named after its movements, e.g.
     shrug+swing.csv. world_paths.png shows the fingertip paths with the arm at rest, and
     world_angles.png the preset motor angle profiles.
     """
-    start = time.perf_counter()
-    res = write_world_dataset(out, servo=servo, plot=not no_plot)
-    dataset, deviation, written = res.dataset, res.deviation, res.written
-    table = Table(title=f"Artificial World ({'servo mode' if servo else 'kinematics'})")
-    table.add_column("movement", no_wrap=True)
-    table.add_column("DOF", justify="right")
-    table.add_column("reach (m)", justify="right")
-    table.add_column("path (m)", justify="right")
-    if deviation is not None:
-        table.add_column("servo dev (mm)", justify="right")
-    for name, traj in dataset.items():
-        p = traj.points
-        row = [
-            name,
-            str(name.count("+") + 1),
-            f"{np.linalg.norm(p - p[0], axis=1).max():.3f}",
-            f"{np.linalg.norm(np.diff(p, axis=0), axis=1).sum():.3f}",
-        ]
-        if deviation is not None:
-            row.append(f"{1000 * deviation[name]:.2f}")
-        table.add_row(*row)
-    console = Console()
-    console.print(table)
-    n_png = sum(p.suffix == ".png" for p in written)
-    n_points = len(next(iter(dataset.values())))
-    console.print(
-        f"wrote {len(dataset)} CSV ({n_points} points every {movements.DT:g} s) and "
-        f"{n_png} PNG to {Path(out)} in {time.perf_counter() - start:.1f} s"
-    )

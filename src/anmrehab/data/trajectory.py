@@ -1,7 +1,8 @@
 """A 3-D trajectory: N points in space, sampled every ``dt`` seconds, with a name.
 
 CSV format: a header line ``x,y,z`` (or ``t,x,y,z``; column order is free), then one point per
-line; blank lines and comment lines starting with ``#`` are skipped. With a ``t`` column the
+line; blank lines and comment lines starting with ``#`` are skipped. At most 20,000 points by
+default, and only plain decimal numbers (:mod:`anmrehab.data.reading`). With a ``t`` column the
 times must increase strictly; a non-uniform time column is resampled linearly onto a uniform
 grid of the same length (and a warning says so).
 """
@@ -19,6 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from anmrehab.atomic import atomic_write_text
+from anmrehab.data import reading
+from anmrehab.data.reading import BYTES_PER_ROW, check_input_file, parse_number
 from anmrehab.errors import ShapeError, TrajectoryError
 
 __all__ = ["Trajectory", "read_csv", "resample", "validate_points", "write_csv"]
@@ -123,26 +126,42 @@ def resample(traj: Trajectory | np.ndarray, n: int) -> Trajectory:
     return Trajectory(pts, dt, traj.name, traj.t0)
 
 
-def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.3) -> Trajectory:
-    """Read a trajectory CSV (header ``x,y,z`` with an optional ``t`` column).
-
-    Without a ``t`` column the sampling interval is ``dt``. Every problem raises
-    :class:`TrajectoryError` naming the file and the line (the header is line 1).
-    """
-    p = Path(path)
-    label = str(path)
-    if not p.exists():
-        raise TrajectoryError("no such file; check the path", path=label)
-    if p.is_dir():
-        raise TrajectoryError("is a folder, not a CSV file", path=label)
+def _read_text(p: Path, label: str, limit: int) -> str:
+    """The text of a checked regular file, or :class:`TrajectoryError`."""
     try:
-        text = p.read_text(encoding="utf-8-sig")
+        check_input_file(p, max_bytes=limit * BYTES_PER_ROW + 65_536, raise_with=_RAISE)
+    except ValueError as exc:
+        raise TrajectoryError(str(exc), path=label) from None
+    try:
+        return p.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as exc:
         raise TrajectoryError(f"not a UTF-8 text file ({exc.reason})", path=label) from None
     except OSError as exc:
         raise TrajectoryError(f"cannot be read ({exc.strerror})", path=label) from None
 
-    rows = list(csv.reader(io.StringIO(text)))
+
+_RAISE = "raise the limit with --max-rows N (or the variable ANMREHAB_MAX_ROWS)"
+
+
+def read_csv(
+    path: str | os.PathLike,
+    *,
+    name: str | None = None,
+    dt: float = 0.3,
+    max_rows: int | None = None,
+) -> Trajectory:
+    """Read a trajectory CSV (header ``x,y,z`` with an optional ``t`` column).
+
+    Without a ``t`` column the sampling interval is ``dt``. A file of more than ``max_rows``
+    data rows (default :func:`anmrehab.data.reading.max_rows`, 20,000), a file that is not a
+    regular file, and a cell that is not a plain decimal number (``1_0`` is not 10) are
+    refused. Every problem raises :class:`TrajectoryError` naming the file and the line (the
+    header is line 1).
+    """
+    p = Path(path)
+    label = str(path)
+    limit = reading.max_rows() if max_rows is None else int(max_rows)
+    rows = list(csv.reader(io.StringIO(_read_text(p, label, limit))))
     # (line number, cells) for non-blank lines that are not comments (``# ...``); csv.reader
     # gives one row per physical line here.
     numbered = [
@@ -153,6 +172,12 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
     if not numbered:
         raise TrajectoryError(
             "is empty; expected a header 'x,y,z' and at least 2 points", path=label
+        )
+    if len(numbered) - 1 > limit:
+        raise TrajectoryError(
+            f"has {len(numbered) - 1:,} rows, more than the limit of {limit:,} (learning and "
+            f"DTW grow with the square of the length); resample it shorter, or {_RAISE}",
+            path=label,
         )
     header_line, header = numbered[0]
     cols = [c.strip().lower() for c in header]
@@ -181,20 +206,17 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
             )
         for j, cell in enumerate(cells):
             try:
-                v = float(cell)
-            except ValueError:
-                raise TrajectoryError(
-                    f"column {cols[j]!r} is not a number: {cell.strip()!r}",
-                    path=label,
-                    line=lineno,
-                ) from None
-            if not math.isfinite(v):
-                raise TrajectoryError(
-                    f"column {cols[j]!r} is {cell.strip()} (NaN and inf are not allowed)",
-                    path=label,
-                    line=lineno,
+                values[k, j] = parse_number(cell)
+            except ValueError as exc:
+                what = (
+                    f"is {cell.strip()} (NaN and inf are not allowed)"
+                    if str(exc) == "not finite"
+                    else f"is not a number: {cell.strip()!r} (write plain decimals such as "
+                    f"-0.25 or 1e-3)"
                 )
-            values[k, j] = v
+                raise TrajectoryError(
+                    f"column {cols[j]!r} {what}", path=label, line=lineno
+                ) from None
     if values.shape[0] < 2:
         raise TrajectoryError(f"has {values.shape[0]} point(s); at least 2 are needed", path=label)
     pts = values[:, [idx["x"], idx["y"], idx["z"]]]
@@ -205,9 +227,11 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
     steps = np.diff(t)
     if (steps <= 0).any():
         k = int(np.argmax(steps <= 0))
+        same = "it equals" if steps[k] == 0 else "it is below"
         raise TrajectoryError(
-            f"time {t[k + 1]!r} does not increase (previous {t[k]!r}); times must increase "
-            f"strictly",
+            f"time {float(t[k + 1]):g} does not increase ({same} the previous time "
+            f"{float(t[k]):g}); times must increase strictly: remove the repeated row, or the "
+            f"t column",
             path=label,
             line=numbered[k + 2][0],
         )
@@ -225,9 +249,9 @@ def read_csv(path: str | os.PathLike, *, name: str | None = None, dt: float = 0.
 
 def _is_number(s: str) -> bool:
     try:
-        float(s)
-    except ValueError:
-        return False
+        parse_number(s)
+    except ValueError as exc:
+        return str(exc) == "not finite"
     return True
 
 

@@ -118,8 +118,11 @@ def reproduce_world(
     *,
     report: bool = False,
     figures: bool = True,
+    force: bool = False,
 ) -> Outcome:
     """Plan, check the folder, run, tabulate (and with ``report`` write the report):
     ``(plan, records, results, manifest)``, with ``.executed`` and ``.written`` besides."""
     writer = partial(write_report, figures=figures) if report else None
-    return run_plan(plan(scale, seeds, out), executor, results, progress=progress, report=writer)
+    return run_plan(
+        plan(scale, seeds, out), executor, results, progress=progress, report=writer, force=force
+    )

@@ -24,7 +24,17 @@ from anmrehab.errors import OptionError, ShapeError, TrajectoryError
 from anmrehab.metrics.fast import fastdtw_distance
 from anmrehab.metrics.inputs import as_points
 
-__all__ = ["as_points", "dtw", "dtw3", "dtw_axis", "dtw_axis_reference", "dtw_many"]
+__all__ = [
+    "DTW_LIMIT",
+    "as_points",
+    "check_dtw_range",
+    "dtw",
+    "dtw3",
+    "dtw_axis",
+    "dtw_axis_reference",
+    "dtw_bound",
+    "dtw_many",
+]
 
 
 # --- the specification ---------------------------------------------------------------------------
@@ -184,6 +194,31 @@ def _dtw_many_parallel(target, candidates):
 
 # --- checked entry points ------------------------------------------------------------------------
 
+#: Largest DTW bound accepted: far above any real trajectory's DTW, far below float64's
+#: largest number (1.8e308), which the sum would otherwise overflow to inf.
+DTW_LIMIT = 1e300
+
+
+def dtw_bound(A: np.ndarray, B: np.ndarray) -> float:
+    """An upper bound of the DTW of ``A`` (N, 3) and ``B`` (M, 3): a warping path has at most
+    N + M − 1 steps, each costing at most the spread of both trajectories, per axis."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        both = np.vstack([A, B])
+        spread = both.max(axis=0) - both.min(axis=0)
+        return float((A.shape[0] + B.shape[0] - 1) * spread.sum())
+
+
+def check_dtw_range(A: np.ndarray, B: np.ndarray, *, what: str = "the trajectories") -> None:
+    """Refuse, with :class:`TrajectoryError`, coordinates so large that their DTW could
+    overflow float64 (:data:`DTW_LIMIT`); NaN-free (N, 3) arrays are expected."""
+    bound = dtw_bound(A, B)
+    if not bound < DTW_LIMIT:
+        big = max(float(np.abs(A).max()), float(np.abs(B).max()))
+        raise TrajectoryError(
+            f"{what}: coordinates up to {big:.3g} are too large for DTW (its sum could "
+            f"overflow to inf); rescale them, e.g. to metres"
+        )
+
 
 def dtw(A, B, *, fast: bool = False, radius: int = 1) -> float:
     """DTW between trajectories ``A`` (N, 3) and ``B`` (M, 3), summed over x, y, z (Eq. 3).
@@ -199,6 +234,7 @@ def dtw(A, B, *, fast: bool = False, radius: int = 1) -> float:
     """
     a = as_points(A, name="first trajectory")
     b = as_points(B, name="second trajectory")
+    check_dtw_range(a, b)
     if fast:
         return fastdtw_distance(a, b, radius=radius)
     if radius != 1:

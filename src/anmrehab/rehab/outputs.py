@@ -12,9 +12,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from anmrehab.atomic import atomic_write_json, atomic_write_text, output_folder, unwritable
+from anmrehab.atomic import atomic_write_json, atomic_write_text
 from anmrehab.data.trsp import MOVEMENTS, SIDES, Dataset, normalise_movement, normalise_side
 from anmrehab.data.trsp.inventory import dataset_banner, provenance
+from anmrehab.folders import check_output, folder_error, make_output
 from anmrehab.rehab.clustering import ClusterResult, cluster_movement, plot_dendrogram
 from anmrehab.rehab.matching import MatchResult, match_patients, plot_heatmap
 
@@ -52,11 +53,14 @@ def write_clusters(
     movements=(),
     sides=(),
     plot: bool = True,
+    force: bool = False,
 ) -> tuple[list[ClusterResult], list[Path]]:
     """Cluster the healthy participants per movement and arm (default: all) and write
     ``clusters.csv``, ``cluster_scores.csv``, ``distances_<task>.csv``, the dendrograms,
-    ``clusters.md`` and ``clusters.json`` to ``out``; return the results and the files."""
-    folder = output_folder(out)
+    ``clusters.md`` and ``clusters.json`` to ``out``; return the results and the files. A folder
+    holding other files is refused unless ``force`` (:func:`anmrehab.folders.check_output`)."""
+    check_output(out, "anmrehab trsp cluster", force=force)
+    folder = make_output(out)
     banner = dataset_banner(dataset)
     mvs = [normalise_movement(m) for m in movements] or list(MOVEMENTS)
     sds = [normalise_side(s) for s in sides] or list(SIDES)
@@ -103,7 +107,7 @@ def write_clusters(
             )
         )
     except OSError as exc:
-        raise unwritable(out, exc) from None
+        raise folder_error("--out", out, exc) from None
     return results, written
 
 
@@ -115,11 +119,14 @@ def write_match(
     *,
     metric: str = "euclidean",
     plot: bool = True,
+    force: bool = False,
 ) -> tuple[MatchResult, pd.DataFrame, list[Path]]:
     """Each patient's distance to each healthy LnFwr movement (Table 20, Fig. 13) written to
     ``out``: ``match_<task>_<metric>.csv/.md/.json``, ``nearest_…csv`` and the heat map;
-    return the result, the nearest participants and the files."""
-    folder = output_folder(out)
+    return the result, the nearest participants and the files. A folder holding other files is
+    refused unless ``force`` (:func:`anmrehab.folders.check_output`)."""
+    check_output(out, "anmrehab trsp match", force=force)
+    folder = make_output(out)
     banner = dataset_banner(dataset)
     r = match_patients(dataset, movement, side, metric=metric)
     nearest = r.nearest()
@@ -167,5 +174,5 @@ def write_match(
             )
         )
     except OSError as exc:
-        raise unwritable(out, exc) from None
+        raise folder_error("--out", out, exc) from None
     return r, nearest, written

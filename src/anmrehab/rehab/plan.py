@@ -148,6 +148,7 @@ class PlanSource:
     root: str = ""
     match: MatchResult | None = None  # the whole patients × healthy matrix (Table 20)
     clusters: ClusterResult | None = None  # the healthy group's clustering (Fig. 12)
+    warnings: tuple[str, ...] = ()  # what the loader trimmed or skipped in this task's trials
 
     @property
     def task(self) -> str:
@@ -275,6 +276,7 @@ def prepare_plan(
         root=str(dataset.root or ""),
         match=match,
         clusters=clusters,
+        warnings=tuple(dataset.warnings_for(movement, side)),
     )
 
 

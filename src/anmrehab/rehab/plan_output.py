@@ -39,6 +39,7 @@ from anmrehab import __version__
 from anmrehab.arm import joints
 from anmrehab.arm.urdf import build_urdf
 from anmrehab.atomic import atomic_write_json, atomic_write_text
+from anmrehab.folders import replace_folder
 from anmrehab.metrics import dtw, improvement_rate
 from anmrehab.rehab.arm_ik import IK_JOINTS, ROBOT_ARM_LENGTH
 from anmrehab.rehab.export import joint_trajectory, to_yaml
@@ -227,6 +228,7 @@ def plan_summary(plan: Plan, *, banner: str | None, command: str = "") -> dict:
         "banner": banner,
         "synthetic_info": src.synthetic_info,
         "source": src.root,
+        "data_warnings": list(src.warnings),
         "patient": src.patient,
         "movement": src.movement,
         "side": src.side,
@@ -325,6 +327,10 @@ def _markdown(
         if src.passed_over
         else ""
     )
+    if src.warnings:
+        out += ["## Data warnings", ""]
+        out += [f"- {w}" for w in src.warnings]
+        out += ["", "The plan was made from the data as trimmed (see `anmrehab trsp info`).", ""]
     out += [
         "## Match (Table 20)",
         "",
@@ -514,11 +520,20 @@ def write_plan(
 ) -> list[Path]:
     """Write every file of ``plan`` to folder ``out``; return the paths written.
 
-    ``figure=False`` skips the static PNGs, ``media=False`` the animations, the renders and
-    ``plan.html``. The time each part took goes into ``plan.timings``.
+    The plan is written into a fresh folder that then takes ``out``'s place
+    (:func:`anmrehab.folders.replace_folder`), so no file of an earlier plan survives; files
+    a plan does not write are kept. ``figure=False`` skips the static PNGs, ``media=False``
+    the animations, the renders and ``plan.html``. The time each part took goes into
+    ``plan.timings``.
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    return replace_folder(
+        out,
+        lambda fresh: _write_plan(plan, fresh, banner, command, figure, media),
+        "anmrehab plan",
+    )
+
+
+def _write_plan(plan: Plan, out: Path, banner, command: str, figure: bool, media: bool):
     t0 = time.perf_counter()
     written: list[Path] = []
     rows = stage_rows(plan)

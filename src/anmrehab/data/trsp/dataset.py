@@ -227,6 +227,19 @@ class Dataset:
             out[s] = gaps
         return out
 
+    def warnings_for(self, movement: str, side: str) -> list[str]:
+        """The loader's warnings (trimmed frames or labels, skipped folders) about trials of
+        ``movement`` with ``side``: those naming one of their folders or, for a skipped
+        folder, its task."""
+        movement, side = normalise_movement(movement), normalise_side(side)
+        paths = [str(t.path) for t in self.find(movement=movement, side=side) if t.path]
+        return [
+            w
+            for w in self.warnings
+            if any(p in w for p in paths)
+            or ("skipped" in w and f"_{movement}" in w and f"_{side}" in w)
+        ]
+
     def demographics(self):
         """``demographics.csv`` beside ``data_new`` as a DataFrame, or None when absent."""
         if self.demographics_path is None:

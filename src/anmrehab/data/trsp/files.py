@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from anmrehab.data.reading import BYTES_PER_ROW, check_input_file, max_frames, parse_number
 from anmrehab.data.trsp.constants import DT, LABELS, N_JOINTS, TRSPWarning
 from anmrehab.data.trsp.dataset import LABELS_FILE, POSITIONS_FILE, Trial
 from anmrehab.data.trsp.names import TaskName
@@ -43,29 +44,29 @@ def _scan_numbers(path: Path, ncol: int, what: str) -> np.ndarray:
             vals = []
             for j, cell in enumerate(cells):
                 try:
-                    v = float(cell)
-                except ValueError:
-                    raise DatasetError(
-                        f"{path}, line {lineno}: column {j + 1} is not a number: "
-                        f"{cell.strip()!r}; {what}"
-                    ) from None
-                if not np.isfinite(v):
-                    raise DatasetError(
-                        f"{path}, line {lineno}: column {j + 1} is {cell.strip()} "
-                        f"(NaN and inf are not allowed); {what}"
+                    vals.append(parse_number(cell))
+                except ValueError as exc:
+                    bad = (
+                        f"is {cell.strip()} (NaN and inf are not allowed)"
+                        if str(exc) == "not finite"
+                        else f"is not a number: {cell.strip()!r}"
                     )
-                vals.append(v)
+                    raise DatasetError(
+                        f"{path}, line {lineno}: column {j + 1} {bad}; {what}"
+                    ) from None
             rows.append(vals)
     return np.array(rows, dtype=np.float64).reshape(-1, ncol)
 
 
-def _read_numbers(path: Path, ncol: int, what: str) -> np.ndarray:
-    """Fast C parsing; on any trouble fall back to the slow scan for a precise message."""
+def _read_numbers(path: Path, ncol: int, what: str, max_rows: int) -> np.ndarray:
+    """Fast C parsing; on any trouble fall back to the slow scan for a precise message. A
+    file that is not a regular file, or holds more than ``max_rows`` rows, is refused."""
     try:
-        if path.stat().st_size == 0:
-            raise DatasetError(f"{path}: is empty; {what}")
-    except OSError as exc:
-        raise DatasetError(f"{path}: cannot be read ({exc.strerror})") from None
+        st = check_input_file(path, max_bytes=max_rows * BYTES_PER_ROW, raise_with=_RAISE)
+    except ValueError as exc:
+        raise DatasetError(f"{path}: {exc}") from None
+    if st.st_size == 0:
+        raise DatasetError(f"{path}: is empty; {what}")
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # numpy warns on files with no data rows
@@ -81,14 +82,22 @@ def _read_numbers(path: Path, ncol: int, what: str) -> np.ndarray:
             raise DatasetError(f"{path}: not a UTF-8 text file ({exc.reason}); {what}") from None
     if arr.shape[0] == 0:
         raise DatasetError(f"{path}: holds no data rows; {what}")
+    if arr.shape[0] > max_rows:
+        raise DatasetError(
+            f"{path}: has {arr.shape[0]:,} rows, more than the limit of {max_rows:,} "
+            f"({max_rows // N_JOINTS if ncol == 3 else max_rows:,} frames); {_RAISE}"
+        )
     return arr
+
+
+_RAISE = "raise the limit with the variable ANMREHAB_MAX_FRAMES=N (frames per trial)"
 
 
 def read_joint_positions(path, *, warn=None) -> np.ndarray:
     """Read ``Joint_Positions.csv`` into (frames, 25, 3); a partial last frame is dropped."""
     path = Path(path)
     what = f"expected 3 numbers (x,y,z) per line, {N_JOINTS} lines per frame, no header"
-    rows = _read_numbers(path, 3, what)
+    rows = _read_numbers(path, 3, what, max_frames() * N_JOINTS)
     extra = rows.shape[0] % N_JOINTS
     if extra:
         _emit(
@@ -107,7 +116,7 @@ def read_labels(path) -> np.ndarray:
     path = Path(path)
     codes = ", ".join(f"{k} {v}" for k, v in LABELS.items())
     what = f"expected one integer label per line ({codes})"
-    vals = _read_numbers(path, 1, what)[:, 0]
+    vals = _read_numbers(path, 1, what, max_frames())[:, 0]
     bad = (vals != np.round(vals)) | ~np.isin(np.round(vals), list(LABELS))
     if bad.any():
         k = int(np.argmax(bad))

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import datetime as _dt
 import json
-import os
 import platform
 
 import numba
@@ -19,6 +18,8 @@ import numpy
 from anmrehab.atomic import atomic_write_json
 from anmrehab.errors import OptionError
 from anmrehab.experiments.framework.plan import RUNS, RunPlan
+from anmrehab.folders import check_output, make_output
+from anmrehab.resources import available_cores
 
 __all__ = ["MANIFEST", "finish", "machine", "open_folder"]
 
@@ -36,10 +37,7 @@ def machine() -> dict:
                     break
     except OSError:
         pass
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover
-        cores = os.cpu_count()
+    cores = available_cores()
     return {
         "platform": platform.platform(),
         "cpu": cpu,
@@ -65,16 +63,16 @@ def _diff(old: dict, new: dict, prefix: str = "") -> list[str]:
     return out
 
 
-def open_folder(p: RunPlan, *, executor: str = "") -> dict:
+def open_folder(p: RunPlan, *, executor: str = "", force: bool = False) -> dict:
     """Check (or start) the run folder's manifest; return the manifest to update.
 
-    Raises :class:`OptionError` if the folder holds results made with other settings (another
-    scale, other seeds, parameters or data, another anmrehab version) or runs without a
-    manifest.
+    The folder is checked first (:func:`anmrehab.folders.check_output`: it can be made and
+    written, and holds nothing another command wrote, unless ``force``). Raises
+    :class:`OptionError` if it holds results made with other settings (another scale, other
+    seeds, parameters or data, another anmrehab version) or runs without a manifest.
     """
     out = p.out
-    if out.exists() and not out.is_dir():
-        raise OptionError(f"--out {out}: is a file; give a folder (it is created if missing)")
+    check_output(out, p.command, force=force)
     path = out / MANIFEST
     now = _now()
     settings = p.settings()
@@ -113,7 +111,7 @@ def open_folder(p: RunPlan, *, executor: str = "") -> dict:
     manifest["machine"] = machine()
     manifest.update(p.manifest_extra)
     manifest["invocations"].append({"started": now, "executor": executor})
-    out.mkdir(parents=True, exist_ok=True)
+    make_output(out)
     atomic_write_json(path, manifest)
     return manifest
 

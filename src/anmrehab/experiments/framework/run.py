@@ -14,11 +14,36 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from anmrehab.anm.memory import memory_estimate
+from anmrehab.arm.movements import N_POINTS
 from anmrehab.experiments.framework.folder import finish, open_folder
 from anmrehab.experiments.framework.plan import RunPlan
 from anmrehab.experiments.framework.store import run_specs
+from anmrehab.resources import check_memory
 
-__all__ = ["Outcome", "run_plan"]
+__all__ = ["Outcome", "check_plan_fits", "run_plan"]
+
+
+def check_plan_fits(plan: RunPlan, executor) -> None:
+    """Refuse a plan whose largest run, once per local worker, would not fit in memory (on a
+    Dask cluster the workers' own memory limits apply)."""
+    if not getattr(executor, "local", True) or not plan.specs:
+        return
+    largest = max(
+        (
+            memory_estimate(s.params, n, n)
+            for s in plan.specs
+            for n in [max((len(p) for _, p in s.trajectories), default=N_POINTS)]
+        ),
+        key=lambda parts: sum(parts.values()),
+    )
+    workers = int(getattr(executor, "workers", 1))
+    check_memory(
+        largest,
+        what=f"each run of `{plan.command}`",
+        fix="use fewer --workers, a smaller scale, or other parameters",
+        processes=workers,
+    )
 
 
 @dataclass
@@ -43,20 +68,24 @@ def run_plan(
     *,
     progress: Callable[[int, int, int, int], None] | None = None,
     report: Callable[[Path, list, dict], list[Path]] | None = None,
+    force: bool = False,
 ) -> Outcome:
     """Run ``plan`` through ``executor`` and tabulate it (see the module docstring).
 
     ``tabulate(plan, records)`` returns the sections (``ExperimentResult`` s);
     ``report(out, sections, manifest)`` writes them and returns the files written.
     ``progress(runs_done, runs_total, budget_done, budget_total)`` is called at the start and
-    after each finished run.
+    after each finished run. Before any run: the memory the largest run needs, times the
+    local workers, must fit (:func:`check_plan_fits`), and the folder must be this command's
+    to write (``force``: even if it holds other files; see :func:`anmrehab.folders.check_output`).
     """
     t0 = time.perf_counter()
-    manifest = open_folder(plan, executor=getattr(executor, "description", ""))
-    before = plan.store.recorded(plan.specs)
-    records = run_specs(plan.specs, executor, plan.store, progress, priority=plan.priority)
+    check_plan_fits(plan, executor)
+    manifest = open_folder(plan, executor=getattr(executor, "description", ""), force=force)
+    store = plan.store
+    records = run_specs(plan.specs, executor, store, progress, priority=plan.priority)
     sections = tabulate(plan, records)
-    executed = len(plan.specs) - before
+    executed = store.saved
     manifest = finish(
         plan, manifest, records, wall_time_s=time.perf_counter() - t0, executed=executed
     )

@@ -20,11 +20,20 @@ from anmrehab.experiments.framework.spec import RunSpec
 __all__ = ["RunStore", "run_specs"]
 
 
+def _plain(obj):
+    """``obj`` as JSON reads it back (tuples as lists)."""
+    return json.loads(json.dumps(obj))
+
+
 class RunStore:
     """Finished runs under ``root`` (``root/<experiment>/<key>.s<seed>.json``)."""
 
     def __init__(self, root: str | Path):
         self.root = Path(root)
+        #: Records written by :meth:`save` through this store (the runs executed now).
+        self.saved = 0
+        #: Record files found unreadable (truncated, say) by :meth:`load`; run again.
+        self.unreadable: list[Path] = []
 
     def path(self, spec: RunSpec) -> Path:
         return self.root / spec.experiment / f"{spec.key}.s{int(spec.seed)}.json"
@@ -40,8 +49,11 @@ class RunStore:
             return None
         try:
             rec = json.loads(p.read_text())
-        except (OSError, json.JSONDecodeError):
-            return None  # unreadable: run it again (records are written atomically)
+            if not isinstance(rec, dict):
+                raise ValueError("not a record")
+        except (OSError, UnicodeDecodeError, ValueError):
+            self.unreadable.append(p)
+            return None  # unreadable (cut short, say): run it again
         if (
             rec.get("format") != RECORD_FORMAT
             or rec.get("spec_digest") != spec.digest()
@@ -51,10 +63,18 @@ class RunStore:
                 f"{p}: this finished run was made with other settings or another anmrehab "
                 f"version ({rec.get('version')}); use a new --out folder or delete the old one"
             )
+        if rec.get("name") != spec.name or rec.get("spec") != _plain(spec.to_dict(compact=True)):
+            raise OptionError(
+                f"{p}: this record does not describe the run it is filed as ({spec.name}: its "
+                f"spec or name was edited, or it was copied from another run); delete it to "
+                f"run that run again"
+            )
         return rec
 
     def save(self, spec: RunSpec, record: dict) -> Path:
-        return atomic_write_json(self.path(spec), record, indent=None)
+        path = atomic_write_json(self.path(spec), record, indent=None)
+        self.saved += 1
+        return path
 
     def recorded(self, specs: Iterable[RunSpec]) -> int:
         """How many of ``specs`` have a record file."""

@@ -28,6 +28,7 @@ from anmrehab.data.trsp.synth.people import check_seed, style_assignment
 from anmrehab.data.trsp.synth.people import person as person_of
 from anmrehab.data.trsp.synth.trials import synth_trial
 from anmrehab.errors import DatasetError
+from anmrehab.folders import check_output, make_output
 
 __all__ = ["GENERATOR_VERSION", "STATEMENT", "write_synthetic"]
 
@@ -102,9 +103,7 @@ def write_synthetic(
     """
     seed = check_seed(seed)
     check_profile(profile)
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise DatasetError(f"{out}: is a file; --out must be a folder (it is created if absent)")
+    out = check_output(out, "anmrehab trsp synth", force=force)
     target = out / DATA_FOLDER
     marker = out / SYNTHETIC_MARKER
     if target.exists():
@@ -118,7 +117,7 @@ def write_synthetic(
                 f"{target}: exists; pass --force to replace this synthetic tree, or choose "
                 f"another --out folder"
             )
-    out.mkdir(parents=True, exist_ok=True)
+    make_output(out)
     items = plan(profile)
     subjects = sorted({s for s, _ in items})
     staging = Path(tempfile.mkdtemp(dir=out, prefix=f".{DATA_FOLDER}.staging-"))

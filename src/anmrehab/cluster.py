@@ -1,0 +1,368 @@
+"""Runs on a Dask distributed cluster, with every fault ended in seconds by one clear line.
+
+:class:`DaskExecutor` sends runs to a cluster (``--scheduler tcp://HOST:PORT``; see
+``docs/scaling.md``). Dask is an optional extra (``pip install "anmrehab[dask]"``), imported
+only here. What can go wrong, and what the user gets (:class:`~anmrehab.errors.ClusterError`,
+one line, exit status 2), within the bounds below:
+
+- **Not a scheduler there.** Before Dask is asked to connect, :func:`probe` opens the socket
+  and reads the greeting every Dask server sends first, both within :data:`CONNECT_TIMEOUT_S`:
+  nothing listening, a silent listener, an HTTP server (it waits for a request) and a server
+  that sends a banner of its own (which Dask would read as a message length) are told apart
+  and refused. (A ``tls://`` address is only connected to; Dask checks its certificates.)
+- **No workers.** The scheduler must have a worker within :data:`WORKER_TIMEOUT_S`.
+- **Workers without anmrehab, or with another version.** Every worker is asked for
+  ``anmrehab.__version__`` (by the standard library's ``pkgutil.resolve_name``, which needs
+  nothing of ours on the worker) before any run is sent; a worker that joins later and cannot
+  import anmrehab fails its run, which is reported the same way.
+- **Every worker gone mid-run.** A cluster that has no worker for :data:`WORKER_TIMEOUT_S`
+  stops the reproduction; a worker lost and replaced in that time (a nanny restarting it, a
+  job scheduler starting another) does not: Dask runs its runs again elsewhere.
+- **Scheduler lost mid-run.** The finished runs are already recorded, so the error says to
+  start the cluster again and rerun the same command, which resumes.
+"""
+
+from __future__ import annotations
+
+import logging
+import pkgutil
+import re
+import socket
+import struct
+import time
+
+from anmrehab import __version__
+from anmrehab.errors import ClusterError, MissingExtraError, OptionError
+
+__all__ = [
+    "CONNECT_TIMEOUT_S",
+    "WORKER_TIMEOUT_S",
+    "DaskExecutor",
+    "check_versions",
+    "parse_scheduler",
+    "probe",
+]
+
+#: Seconds to connect to a scheduler and read its greeting.
+CONNECT_TIMEOUT_S = 5.0
+#: Seconds a cluster may have no worker (at the start, or after losing them all).
+WORKER_TIMEOUT_S = 15.0
+#: Seconds the connection to the scheduler may be down before the run stops.
+LOST_TIMEOUT_S = 5.0
+#: Seconds between two looks at the cluster while runs are in flight.
+POLL_S = 0.25
+#: Seconds between two counts of the workers.
+COUNT_S = 2.0
+#: The largest greeting a Dask server sends, in bytes (it is a few hundred).
+MAX_GREETING = 1 << 20
+#: What every Dask greeting (a msgpack dict) holds.
+GREETING_KEY = b"pickle-protocol"
+
+_ADDRESS = re.compile(
+    r"^(?P<proto>tcp|tls)://(?P<host>\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.\-]+)"
+    r":(?P<port>\d{1,5})/?$"
+)
+_START = "start one with `dask scheduler` and workers with `dask worker ADDRESS`"
+
+
+def parse_scheduler(address: str) -> str:
+    """Check a Dask scheduler address (``tcp://HOST:PORT`` or ``tls://HOST:PORT``).
+
+    Returns it normalised (no trailing slash); raises :class:`OptionError` saying what a valid
+    address looks like.
+    """
+    m = _ADDRESS.match(str(address).strip())
+    if m is None or not 0 < int(m["port"]) < 65536:
+        raise OptionError(
+            f"--scheduler {address!r}: not a Dask scheduler address; give tcp://HOST:PORT "
+            f"(e.g. tcp://127.0.0.1:8786, what `dask scheduler` prints)"
+        )
+    return f"{m['proto']}://{m['host']}:{int(m['port'])}"
+
+
+def _recv(sock: socket.socket, n: int, deadline: float) -> bytes | None:
+    """Exactly ``n`` bytes before ``deadline`` (None: timed out or closed first)."""
+    buf = bytearray()
+    while len(buf) < n:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            return None
+        sock.settimeout(left)
+        try:
+            chunk = sock.recv(min(n - len(buf), 65536))
+        except (TimeoutError, OSError):
+            return None
+        if not chunk:
+            return None
+        buf += chunk
+    return bytes(buf)
+
+
+def probe(address: str, timeout: float = CONNECT_TIMEOUT_S) -> None:
+    """Connect to ``address`` and read a Dask greeting, all within ``timeout`` seconds.
+
+    Raises :class:`ClusterError` naming what is there instead: nothing, a silent or
+    non-Dask server, or an unreachable host.
+    """
+    m = _ADDRESS.match(parse_scheduler(address))
+    host, port = m["host"].strip("[]"), int(m["port"])
+    where = f"--scheduler {address}"
+    deadline = time.monotonic() + timeout
+    try:
+        sock = socket.create_connection((host, port), timeout=timeout)
+    except socket.gaierror:
+        raise ClusterError(f"{where}: no host called {host!r}; check the address") from None
+    except ConnectionRefusedError:
+        raise ClusterError(f"{where}: nothing listens there; {_START}") from None
+    except TimeoutError:
+        raise ClusterError(
+            f"{where}: no answer within {timeout:g} s (a firewall, or the wrong host); "
+            f"check the address"
+        ) from None
+    except OSError as exc:
+        raise ClusterError(f"{where}: cannot connect ({exc.strerror or exc})") from None
+    with sock:
+        if m["proto"] == "tls":
+            return
+        head = _recv(sock, 8, deadline)
+        if head is None:
+            raise ClusterError(
+                f"{where}: something listens there but sent no Dask greeting within "
+                f"{timeout:g} s; it is not a Dask scheduler (an HTTP server, or another "
+                f"service?): give the address `dask scheduler` prints"
+            )
+        (size,) = struct.unpack("<Q", head)
+        body = _recv(sock, size, deadline) if 8 <= size <= MAX_GREETING else None
+        if body is None or GREETING_KEY not in body:
+            shown = head.decode("ascii", "replace").strip()
+            raise ClusterError(
+                f"{where}: the server there is not a Dask scheduler (it greets with "
+                f"{shown!r}); give the address `dask scheduler` prints"
+            )
+
+
+def check_versions(found: dict, version: str = __version__) -> None:
+    """Refuse workers that cannot import anmrehab or have another version.
+
+    ``found`` maps each worker's address to what ``pkgutil.resolve_name("anmrehab:
+    __version__")`` gave there: a version string, or the exception it raised.
+    """
+    missing = sorted(w for w, v in found.items() if isinstance(v, BaseException))
+    other = sorted((w, v) for w, v in found.items() if isinstance(v, str) and v != version)
+    if missing:
+        shown = ", ".join(missing[:2]) + (", …" if len(missing) > 2 else "")
+        raise ClusterError(
+            f"{len(missing)} Dask worker(s) cannot import anmrehab ({shown}); install "
+            f"anmrehab {version} in the workers' Python environment (pip install "
+            f'"anmrehab[dask]=={version}") and start them again'
+        )
+    if other:
+        shown = ", ".join(f"{w} has {v}" for w, v in other[:2]) + (", …" if len(other) > 2 else "")
+        raise ClusterError(
+            f"{len(other)} Dask worker(s) run another anmrehab version ({shown}; this is "
+            f"{version}): results would mix versions; install anmrehab {version} on every "
+            f"worker"
+        )
+
+
+def _distributed():
+    try:
+        import distributed
+    except ImportError:
+        raise MissingExtraError(
+            "the Dask executor (--scheduler) needs dask.distributed; install it with "
+            'pip install "anmrehab[dask]"'
+        ) from None
+    return distributed
+
+
+class _Quiet:
+    """Silence Dask's own log lines (this module reports every fault in one line)."""
+
+    NAMES = ("distributed", "tornado")
+
+    def __enter__(self):
+        self._levels = {}
+        for name in self.NAMES:
+            log = logging.getLogger(name)
+            self._levels[name] = log.level
+            log.setLevel(logging.CRITICAL + 1)
+        return self
+
+    def __exit__(self, *exc):
+        for name, level in self._levels.items():
+            logging.getLogger(name).setLevel(level)
+        return False
+
+
+class DaskExecutor:
+    """Send items to a Dask distributed cluster (the :class:`anmrehab.parallel.Executor`
+    interface: ``map_unordered``, ``close``, a context manager). Every fault is a
+    :class:`ClusterError` within the bounds of the module docstring."""
+
+    #: The runs go to other machines: this machine's memory is not what they get.
+    local = False
+
+    def __init__(
+        self,
+        address: str,
+        *,
+        connect_timeout: float = CONNECT_TIMEOUT_S,
+        worker_timeout: float = WORKER_TIMEOUT_S,
+    ):
+        self.address = address = parse_scheduler(address)
+        self.worker_timeout = float(worker_timeout)
+        self._distributed = distributed = _distributed()
+        self._client = None
+        self._quiet = _Quiet().__enter__()
+        try:
+            probe(address, connect_timeout)
+            try:
+                self._client = distributed.Client(
+                    address, timeout=f"{connect_timeout}s", set_as_default=False
+                )
+            except (OSError, TimeoutError) as exc:
+                raise ClusterError(
+                    f"--scheduler {address}: the scheduler did not let us in within "
+                    f"{connect_timeout:g} s ({type(exc).__name__}); check that it is a "
+                    f"scheduler (not a worker) and that it runs the same Dask version"
+                ) from None
+            try:
+                self._client.wait_for_workers(1, timeout=worker_timeout)
+            except (TimeoutError, OSError):
+                raise ClusterError(
+                    f"--scheduler {address}: the scheduler has no workers after "
+                    f"{worker_timeout:g} s; start some with `dask worker {address}`"
+                ) from None
+            found = self._client.run(
+                pkgutil.resolve_name, "anmrehab:__version__", on_error="return"
+            )
+            check_versions(found)
+        except BaseException:
+            self.close()
+            raise
+        self.workers = max(1, sum(self._client.nthreads().values()))
+        self.description = f"dask ({address}, {self.workers} worker threads)"
+
+    # ------------------------------------------------------------------ health
+    def _count_workers(self) -> int | None:
+        """Workers the scheduler has now (None: it cannot be asked)."""
+        client = self._client
+        if client is None or client.status != "running":
+            return None
+        try:
+            info = client.sync(
+                client.scheduler.identity, n_workers=-1, callback_timeout=COUNT_S * 2
+            )
+        except Exception:
+            return None
+        return len(info.get("workers", {}))
+
+    def _lost(self) -> ClusterError:
+        return ClusterError(
+            f"--scheduler {self.address}: lost the connection to the Dask scheduler (it "
+            f"stopped, or the network failed); the finished runs are recorded: start the "
+            f"cluster again and rerun the same command to resume",
+            resumable=True,
+        )
+
+    def _no_workers(self) -> ClusterError:
+        return ClusterError(
+            f"--scheduler {self.address}: every Dask worker left the cluster and none came "
+            f"back within {self.worker_timeout:g} s; the finished runs are recorded: start "
+            f"workers (`dask worker {self.address}`) and rerun the same command to resume",
+            resumable=True,
+        )
+
+    def _result(self, fut):
+        """The result of a finished future, or the fault as a :class:`ClusterError`."""
+        distributed = self._distributed
+        if fut.status == "cancelled":
+            raise self._lost()
+        try:
+            return fut.result(timeout=max(30.0, self.worker_timeout))
+        except distributed.client.FutureCancelledError:
+            raise self._lost() from None
+        except TimeoutError:
+            raise self._lost() from None
+        except distributed.KilledWorker as exc:
+            raise ClusterError(
+                f"a run made Dask workers of {self.address} die several times (killed, or out "
+                f"of memory: {exc}); give the workers more memory, or run it with --workers; "
+                f"the finished runs are recorded: rerun the same command to resume",
+                resumable=True,
+            ) from None
+        except OSError:
+            if self._client is not None and self._client.status == "running":
+                raise
+            raise self._lost() from None
+        except ImportError as exc:
+            if "anmrehab" not in str(exc):
+                raise
+            raise ClusterError(
+                f"a Dask worker of {self.address} cannot import anmrehab ({exc}); install "
+                f"anmrehab {__version__} on every worker and rerun the same command to "
+                f"resume",
+                resumable=True,
+            ) from None
+
+    # ------------------------------------------------------------------ the runs
+    def map_unordered(self, fn, items):
+        items = list(items)
+        if not items:
+            return
+        client = self._client
+        futures = [client.submit(fn, item, pure=False) for item in items]
+        index = {fut.key: i for i, fut in enumerate(futures)}
+        done = self._distributed.as_completed(futures, loop=client.loop)
+        left = len(futures)
+        down_since = empty_since = None
+        next_count = time.monotonic() + COUNT_S
+        try:
+            while left:
+                if done.has_ready():
+                    for fut in done.next_batch(block=False):
+                        left -= 1
+                        yield items[index[fut.key]], self._result(fut)
+                    continue
+                time.sleep(POLL_S)
+                now = time.monotonic()
+                if client.status != "running":
+                    down_since = down_since or now
+                    if now - down_since > LOST_TIMEOUT_S:
+                        raise self._lost()
+                    continue
+                down_since = None
+                if now >= next_count:
+                    next_count = now + COUNT_S
+                    n = self._count_workers()
+                    if n == 0:
+                        empty_since = empty_since or now
+                        if now - empty_since > self.worker_timeout:
+                            raise self._no_workers()
+                    elif n is not None:
+                        empty_since = None
+        finally:
+            if client.status == "running":
+                try:
+                    client.cancel([f for f in futures if not f.done()])
+                except Exception:
+                    pass
+
+    def close(self) -> None:
+        """Disconnect (idempotent; never waits long for a scheduler that is gone)."""
+        client, self._client = getattr(self, "_client", None), None
+        if client is not None:
+            try:
+                client.close(timeout=2)
+            except Exception:
+                pass
+        quiet, self._quiet = getattr(self, "_quiet", None), None
+        if quiet is not None:
+            quiet.__exit__(None, None, None)
+
+    def __enter__(self) -> DaskExecutor:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

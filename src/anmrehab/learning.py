@@ -168,9 +168,11 @@ def _init_params(init, kind: str, task) -> ANMParams:
     else:
         return stored
     other = saved_kind or ("cartesian" if kind == "arm" else "arm")
+    article = "an" if kind == "arm" else "a"
     raise CheckpointError(
         f"--init {init}: this checkpoint is for another task ({why}); a checkpoint starts "
-        f"only a task of its own kind: use --task {other}, or a checkpoint of {'an' if kind == 'arm' else 'a'} {kind} run"
+        f"only a task of its own kind: use --task {other}, or a checkpoint of {article} {kind} "
+        f"run"
     )
 
 

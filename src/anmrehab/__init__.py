@@ -6,6 +6,11 @@ Robotic Arm Control to Assist Progressive Rehabilitation for Upper Extremity Str
 """
 
 from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from anmrehab.caches import ensure_writable_caches
+
+ensure_writable_caches(Path(__file__).parent)  # before any module imports numba or matplotlib
 
 try:
     __version__ = version("anmrehab")

@@ -144,8 +144,12 @@ def folder_error(option: str, out, exc: OSError) -> OptionError:
             "the link or give another folder"
         )
     elif code in _WHY:
-        where = exc.filename or path
-        why = f"cannot write {where}: {_WHY[code]}; choose a folder you can write to"
+        where = Path(exc.filename or path)
+        if not os.path.lexists(where):  # it could not be made: say where it was refused
+            where = next((p for p in where.parents if os.path.lexists(p)), where)
+            why = f"cannot create it in {where}: {_WHY[code]}; choose a folder you can write to"
+        else:
+            why = f"cannot write in {where}: {_WHY[code]}; choose a folder you can write to"
     elif code == errno.ENOENT:
         why = (
             f"cannot create it ({exc.filename or path} cannot be made: this location takes "
@@ -192,7 +196,8 @@ def _probe(option: str, out, folder: Path) -> None:
         os.close(fd)
         os.unlink(name)
     except OSError as exc:
-        raise folder_error(option, out, exc) from None
+        where = OSError(exc.errno, exc.strerror, str(folder))  # the folder, not the probe
+        raise folder_error(option, out, where) from None
 
 
 def _make(option: str, out) -> list[Path]:

@@ -27,6 +27,7 @@ are terminated rather than waited for (a run is pure: resuming computes it again
 from __future__ import annotations
 
 import multiprocessing as mp
+import multiprocessing.util as mp_util
 import os
 import select
 import signal
@@ -93,8 +94,12 @@ class SerialExecutor(Executor):
 WATCH_INTERVAL_S = 1.0
 
 
+#: Seconds a worker told to stop may take to end by itself before it is ended at once.
+STOP_GRACE_S = 5.0
+
+
 def _watch(pid: int) -> None:
-    """Block until process ``pid`` has ended, then end this process at once."""
+    """Block until process ``pid`` has ended, then stop this process (:func:`_stop`)."""
     try:
         fd = os.pidfd_open(pid)
     except (AttributeError, OSError):  # not Linux ≥ 5.3: poll instead
@@ -108,6 +113,8 @@ def _watch(pid: int) -> None:
                 break
     else:
         select.select([fd], [], [])  # a pidfd becomes readable when its process ends
+    os.kill(os.getpid(), signal.SIGTERM)
+    time.sleep(STOP_GRACE_S)
     os._exit(EXIT_ORPHANED)
 
 
@@ -115,11 +122,23 @@ def _watch(pid: int) -> None:
 EXIT_ORPHANED = 70
 
 
+def _stop(signum, frame):
+    """SIGTERM in a worker: end now (between two kernel calls), after multiprocessing's exit
+    handlers have released what the worker holds (numba's threading layer registers a lock
+    that would otherwise be reported as leaked). The pool's own loop would catch a
+    ``SystemExit`` and wait for more work, so the process ends with ``os._exit``."""
+    mp_util._run_finalizers(0)  # what multiprocessing runs at a worker's normal exit
+    mp_util._run_finalizers()
+    os._exit(EXIT_ORPHANED)
+
+
 def _worker_start(caller: int) -> None:
     """Worker initializer. Ctrl-C is the caller's to handle (workers are cancelled or
-    terminated); and a worker ends within a moment of its caller, however the caller ended
-    (``kill -9`` included): a daemon thread waits on the caller's pidfd."""
+    stopped); SIGTERM ends a worker cleanly; and a worker ends within a moment of its caller,
+    however the caller ended (``kill -9`` included): a daemon thread waits on the caller's
+    pidfd."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _stop)
     threading.Thread(target=_watch, args=(caller,), name="anmrehab-lifeline", daemon=True).start()
 
 
@@ -170,9 +189,13 @@ class ProcessExecutor(Executor):
             pool.shutdown(wait=False, cancel_futures=True)
             for proc in processes:
                 if proc.is_alive():
-                    proc.terminate()
+                    proc.terminate()  # SIGTERM: the worker exits cleanly (_stop)
+            deadline = time.monotonic() + STOP_GRACE_S
             for proc in processes:
-                proc.join(timeout=5)
+                proc.join(timeout=max(0.0, deadline - time.monotonic()))
+                if proc.is_alive():
+                    proc.kill()
+                    proc.join(timeout=1)
         pool.shutdown(wait=True, cancel_futures=True)
 
     def __exit__(self, exc_type, *exc) -> None:

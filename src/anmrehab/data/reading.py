@@ -90,11 +90,12 @@ def parse_number(cell: str) -> float:
     raise ValueError("not a number")
 
 
-def check_input_file(path, *, max_bytes: int, raise_with: str) -> os.stat_result:
+def check_input_file(path, *, max_bytes: int, raise_with: str, limit: str = "") -> os.stat_result:
     """Check that ``path`` is a regular file of at most ``max_bytes``; return its ``stat``.
 
     Raises ``ValueError`` with a message (without the path) saying what is wrong and what to
-    do; ``raise_with`` says how to raise the limit. Callers turn it into their own error.
+    do; ``limit`` names the limit the size stands for (e.g. ``"20,000 rows"``) and
+    ``raise_with`` says how to raise it. Callers turn it into their own error.
     """
     p = Path(path)
     try:
@@ -117,8 +118,9 @@ def check_input_file(path, *, max_bytes: int, raise_with: str) -> os.stat_result
         )
         raise ValueError(f"is {kind}, not a regular file; give a file on disk")
     if st.st_size > max_bytes:
+        cap = f"{max_bytes / 2**20:,.1f} MiB"
+        of = f"the most a file of {limit} (the limit) takes is {cap}" if limit else f"limit {cap}"
         raise ValueError(
-            f"is {st.st_size / 2**20:,.1f} MiB, more than the {max_bytes / 2**20:,.1f} MiB its "
-            f"row limit allows; resample it shorter, or {raise_with}"
+            f"is {st.st_size / 2**20:,.1f} MiB, and {of}; resample it shorter, or {raise_with}"
         )
     return st

@@ -129,7 +129,12 @@ def resample(traj: Trajectory | np.ndarray, n: int) -> Trajectory:
 def _read_text(p: Path, label: str, limit: int) -> str:
     """The text of a checked regular file, or :class:`TrajectoryError`."""
     try:
-        check_input_file(p, max_bytes=limit * BYTES_PER_ROW + 65_536, raise_with=_RAISE)
+        check_input_file(
+            p,
+            max_bytes=limit * BYTES_PER_ROW + 65_536,
+            raise_with=_RAISE,
+            limit=f"{limit:,} rows",
+        )
     except ValueError as exc:
         raise TrajectoryError(str(exc), path=label) from None
     try:

@@ -234,7 +234,8 @@ def dtw(A, B, *, fast: bool = False, radius: int = 1) -> float:
     """
     a = as_points(A, name="first trajectory")
     b = as_points(B, name="second trajectory")
-    check_dtw_range(a, b)
+    names = [getattr(x, "name", "") for x in (A, B)]
+    check_dtw_range(a, b, what=" and ".join(names) if all(names) else "the trajectories")
     if fast:
         return fastdtw_distance(a, b, radius=radius)
     if radius != 1:

@@ -62,7 +62,12 @@ def _read_numbers(path: Path, ncol: int, what: str, max_rows: int) -> np.ndarray
     """Fast C parsing; on any trouble fall back to the slow scan for a precise message. A
     file that is not a regular file, or holds more than ``max_rows`` rows, is refused."""
     try:
-        st = check_input_file(path, max_bytes=max_rows * BYTES_PER_ROW, raise_with=_RAISE)
+        st = check_input_file(
+            path,
+            max_bytes=max_rows * BYTES_PER_ROW,
+            raise_with=_RAISE,
+            limit=f"{max_rows:,} rows",
+        )
     except ValueError as exc:
         raise DatasetError(f"{path}: {exc}") from None
     if st.st_size == 0:

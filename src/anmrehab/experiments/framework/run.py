@@ -10,6 +10,7 @@ experiment's plan, table builders and report.
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -84,6 +85,13 @@ def run_plan(
     manifest = open_folder(plan, executor=getattr(executor, "description", ""), force=force)
     store = plan.store
     records = run_specs(plan.specs, executor, store, progress, priority=plan.priority)
+    if store.unreadable:
+        shown = ", ".join(str(p) for p in store.unreadable[:2])
+        warnings.warn(
+            f"{len(store.unreadable)} finished-run record(s) were unreadable (cut short?) and "
+            f"were run again: {shown}{', …' if len(store.unreadable) > 2 else ''}",
+            stacklevel=2,
+        )
     sections = tabulate(plan, records)
     executed = store.saved
     manifest = finish(

@@ -98,12 +98,14 @@ def _recv(sock: socket.socket, n: int, deadline: float) -> bytes | None:
     return bytes(buf)
 
 
-def probe(address: str, timeout: float = CONNECT_TIMEOUT_S) -> None:
-    """Connect to ``address`` and read a Dask greeting, all within ``timeout`` seconds.
+def probe(address: str, timeout: float | None = None) -> None:
+    """Connect to ``address`` and read a Dask greeting, all within ``timeout`` seconds
+    (default :data:`CONNECT_TIMEOUT_S`).
 
     Raises :class:`ClusterError` naming what is there instead: nothing, a silent or
     non-Dask server, or an unreachable host.
     """
+    timeout = CONNECT_TIMEOUT_S if timeout is None else timeout
     m = _ADDRESS.match(parse_scheduler(address))
     host, port = m["host"].strip("[]"), int(m["port"])
     where = f"--scheduler {address}"
@@ -182,8 +184,13 @@ class _Quiet:
     NAMES = ("distributed", "tornado")
 
     def __enter__(self):
+        names = [
+            n
+            for n in [*self.NAMES, *logging.root.manager.loggerDict]
+            if n.split(".")[0] in self.NAMES
+        ]
         self._levels = {}
-        for name in self.NAMES:
+        for name in dict.fromkeys(names):
             log = logging.getLogger(name)
             self._levels[name] = log.level
             log.setLevel(logging.CRITICAL + 1)
@@ -207,16 +214,20 @@ class DaskExecutor:
         self,
         address: str,
         *,
-        connect_timeout: float = CONNECT_TIMEOUT_S,
-        worker_timeout: float = WORKER_TIMEOUT_S,
+        connect_timeout: float | None = None,
+        worker_timeout: float | None = None,
     ):
+        """``connect_timeout`` and ``worker_timeout`` default to :data:`CONNECT_TIMEOUT_S`
+        and :data:`WORKER_TIMEOUT_S` (read when the executor is made)."""
+        connect_timeout = CONNECT_TIMEOUT_S if connect_timeout is None else connect_timeout
+        worker_timeout = WORKER_TIMEOUT_S if worker_timeout is None else worker_timeout
         self.address = address = parse_scheduler(address)
         self.worker_timeout = float(worker_timeout)
-        self._distributed = distributed = _distributed()
         self._client = None
+        self._distributed = distributed = _distributed()
+        probe(address, connect_timeout)
         self._quiet = _Quiet().__enter__()
         try:
-            probe(address, connect_timeout)
             try:
                 self._client = distributed.Client(
                     address, timeout=f"{connect_timeout}s", set_as_default=False

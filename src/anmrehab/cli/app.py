@@ -67,10 +67,10 @@ class LazyGroup(click.Group):
     def resolve_command(self, ctx, args):
         try:
             return super().resolve_command(ctx, args)
-        except click.exceptions.NoSuchCommand as exc:
+        except click.exceptions.NoSuchCommand:
             # click suggests from the eager commands only; suggest from every command
             raise click.exceptions.NoSuchCommand(
-                exc.cmd_name, possibilities=self.list_commands(ctx), ctx=ctx
+                click.utils.make_str(args[0]), possibilities=self.list_commands(ctx), ctx=ctx
             ) from None
 
 

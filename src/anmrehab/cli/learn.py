@@ -15,14 +15,12 @@ NEEDED = "Required, unless --resume."
 @click.option(
     "--input",
     "input_path",
-    type=click.Path(dir_okay=False),
     metavar="IN.csv",
     help=f"Input trajectory CSV (x,y,z with optional t). {NEEDED}",
 )
 @click.option(
     "--target",
     "target_path",
-    type=click.Path(dir_okay=False),
     metavar="T.csv",
     help=f"Target trajectory CSV. {NEEDED}",
 )
@@ -39,14 +37,12 @@ NEEDED = "Required, unless --resume."
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
 @click.option(
     "--out",
-    type=click.Path(file_okay=False),
     metavar="DIR",
     help=f"Run folder to write (created if missing; it must be empty or new). {NEEDED}",
 )
 @click.option(
     "--init",
     "init",
-    type=click.Path(dir_okay=False),
     metavar="CKPT",
     help="Start from this checkpoint.npz on the new task (transfer learning; a checkpoint "
     "of a task of the same kind, arm or cartesian).",
@@ -54,7 +50,6 @@ NEEDED = "Required, unless --resume."
 @click.option(
     "--resume",
     "resume",
-    type=click.Path(file_okay=False),
     metavar="DIR",
     help="Continue the interrupted run in this folder (other options are ignored, "
     "except --cycles, which may extend it).",

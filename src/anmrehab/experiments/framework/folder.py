@@ -21,7 +21,7 @@ from anmrehab.experiments.framework.plan import RUNS, RunPlan
 from anmrehab.folders import check_output, make_output
 from anmrehab.resources import available_cores
 
-__all__ = ["MANIFEST", "finish", "machine", "open_folder"]
+__all__ = ["MANIFEST", "begin", "finish", "machine", "open_folder"]
 
 MANIFEST = "manifest.json"
 
@@ -63,8 +63,9 @@ def _diff(old: dict, new: dict, prefix: str = "") -> list[str]:
     return out
 
 
-def open_folder(p: RunPlan, *, executor: str = "", force: bool = False) -> dict:
-    """Check (or start) the run folder's manifest; return the manifest to update.
+def open_folder(p: RunPlan, *, executor: str = "", force: bool = False, write: bool = True) -> dict:
+    """Check (or start) the run folder's manifest; return the manifest to update. With
+    ``write=False`` nothing is written yet (:func:`begin` writes it).
 
     The folder is checked first (:func:`anmrehab.folders.check_output`: it can be made and
     written, and holds nothing another command wrote, unless ``force``). Raises
@@ -111,9 +112,15 @@ def open_folder(p: RunPlan, *, executor: str = "", force: bool = False) -> dict:
     manifest["machine"] = machine()
     manifest.update(p.manifest_extra)
     manifest["invocations"].append({"started": now, "executor": executor})
-    make_output(out)
-    atomic_write_json(path, manifest)
+    if write:
+        begin(p, manifest)
     return manifest
+
+
+def begin(p: RunPlan, manifest: dict) -> None:
+    """Write the manifest of a reproduction that starts now (the folder is made if missing)."""
+    make_output(p.out)
+    atomic_write_json(p.out / MANIFEST, manifest)
 
 
 def finish(p: RunPlan, manifest: dict, records: dict, *, wall_time_s: float, executed: int) -> dict:

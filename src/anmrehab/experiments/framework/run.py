@@ -17,7 +17,7 @@ from pathlib import Path
 
 from anmrehab.anm.memory import memory_estimate
 from anmrehab.arm.movements import N_POINTS
-from anmrehab.experiments.framework.folder import finish, open_folder
+from anmrehab.experiments.framework.folder import begin, finish, open_folder
 from anmrehab.experiments.framework.plan import RunPlan
 from anmrehab.experiments.framework.store import run_specs
 from anmrehab.resources import check_memory
@@ -82,9 +82,15 @@ def run_plan(
     """
     t0 = time.perf_counter()
     check_plan_fits(plan, executor)
-    manifest = open_folder(plan, executor=getattr(executor, "description", ""), force=force)
+    manifest = open_folder(
+        plan, executor=getattr(executor, "description", ""), force=force, write=False
+    )
     store = plan.store
-    records = run_specs(plan.specs, executor, store, progress, priority=plan.priority)
+    recorded = store.load_all(plan.specs)  # every record checked before anything is written
+    begin(plan, manifest)
+    records = run_specs(
+        plan.specs, executor, store, progress, priority=plan.priority, recorded=recorded
+    )
     if store.unreadable:
         shown = ", ".join(str(p) for p in store.unreadable[:2])
         warnings.warn(

@@ -76,6 +76,16 @@ class RunStore:
         self.saved += 1
         return path
 
+    def load_all(self, specs: Iterable[RunSpec]) -> dict[str, dict]:
+        """``{spec.name: record}`` of the specs that have finished (see :meth:`load`: a
+        record made from another spec, or edited, raises :class:`OptionError`)."""
+        out = {}
+        for spec in specs:
+            rec = self.load(spec)
+            if rec is not None:
+                out[spec.name] = rec
+        return out
+
     def recorded(self, specs: Iterable[RunSpec]) -> int:
         """How many of ``specs`` have a record file."""
         return sum(self.path(s).is_file() for s in specs)
@@ -88,6 +98,7 @@ def run_specs(
     progress: Callable[[int, int, int, int], None] | None = None,
     *,
     priority: Callable[[RunSpec], float] | None = None,
+    recorded: dict[str, dict] | None = None,
 ) -> dict[str, dict]:
     """Execute every spec not already in ``store``; return ``{spec.name: record}``.
 
@@ -96,20 +107,17 @@ def run_specs(
     at once, so an interruption loses only the runs in flight. ``progress(runs_done,
     runs_total, budget_done, budget_total)`` is called once at the start and after each run;
     the budget counts the specs' budgets (cycles or evaluations), the recorded runs' included.
+    ``recorded`` are the records :meth:`RunStore.load_all` already read (None: read them).
     """
     specs = list(specs)
     names = [s.name for s in specs]
     if len(set(names)) != len(names):
         dup = sorted({n for n in names if names.count(n) > 1})
         raise OptionError(f"duplicate run names: {dup[:3]}")
-    records: dict[str, dict] = {}
-    todo = []
-    for s in specs:
-        rec = store.load(s) if store is not None else None
-        if rec is None:
-            todo.append(s)
-        else:
-            records[s.name] = rec
+    if recorded is None:
+        recorded = store.load_all(specs) if store is not None else {}
+    records = {s.name: recorded[s.name] for s in specs if s.name in recorded}
+    todo = [s for s in specs if s.name not in records]
     total = sum(s.budget for s in specs)
     done = sum(s.budget for s in specs if s.name in records)
     if progress is not None:

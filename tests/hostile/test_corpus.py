@@ -143,10 +143,21 @@ OPTIONS = {
     "learn:init-fifo": ([*_L, "--init", "{fifo}"], "not a regular file"),
     "learn:init-not-a-checkpoint": ([*_L, "--init", "{not_ckpt}"], "not an anmrehab checkpoint"),
     "learn:init-other-task": (
-        ["learn", "--input", "{W}", "--target", "{W2}", "--task", "arm", "--out", "{OUT}",
-         "--init", "{run}/checkpoint.npz"],
+        [
+            "learn",
+            "--input",
+            "{W}",
+            "--target",
+            "{W2}",
+            "--task",
+            "arm",
+            "--out",
+            "{OUT}",
+            "--init",
+            "{run}/checkpoint.npz",
+        ],
         "this checkpoint is for another task",
-    ),  # fmt: skip
+    ),
     "learn:resume-nowhere": (["learn", "--resume", "{TMP}/nowhere"], "no such folder"),
     "learn:resume-a-file": (["learn", "--resume", "{file}"], "file"),
     "learn:resume-not-a-run": (["learn", "--resume", "{foreign}"], "no run.json"),
@@ -180,10 +191,9 @@ OPTIONS = {
         "--bounds",
     ),
     "toronto:trsp-missing": (
-        ["reproduce", "toronto", "--scale", "smoke", "--trsp", "{TMP}/nowhere", "--out",
-         "{OUT}"],
+        ["reproduce", "toronto", "--scale", "smoke", "--trsp", "{TMP}/nowhere", "--out", "{OUT}"],
         "nowhere",
-    ),  # fmt: skip
+    ),
     "compare:suite-unknown": (
         ["compare", "--suite", "wrld", "--scale", "smoke", "--out", "{OUT}"],
         "did you mean 'world'",
@@ -214,8 +224,10 @@ OPTIONS = {
         "--profile",
     ),
     "trsp-cluster:k-0": (["trsp", "cluster", "{trsp}", "--k", "0", "--out", "{OUT}"], "--k"),
-    "trsp-match:no-movement": (["trsp", "match", "{trsp}", "--side", "L", "--out", "{OUT}"],
-                               "--movement"),
+    "trsp-match:no-movement": (
+        ["trsp", "match", "{trsp}", "--side", "L", "--out", "{OUT}"],
+        "--movement",
+    ),
     "trsp-info:missing": (["trsp", "info", "{TMP}/nowhere"], "nowhere"),
     "trsp-info:a-file": (["trsp", "info", "{file}"], "f.txt"),
     "usage:unknown-command": (["lern"], "did you mean 'learn'"),
@@ -223,7 +235,7 @@ OPTIONS = {
     "usage:unknown-trsp-command": (["trsp", "mtch"], "did you mean 'match'"),
     "usage:unknown-option": (["--bogus"], "no such option"),
     "usage:unknown-command-option": (["dtw", "{W}", "{W2}", "--exact"], "no such option"),
-}  # fmt: skip
+}
 
 # ----------------------------------------------------------------------------- folders
 FOLDERS = {

@@ -202,6 +202,26 @@ class _Quiet:
         return False
 
 
+def _quiet_loop(client) -> None:
+    """Drop the "Task exception was never retrieved" reports of the client's own event loop
+    for what a lost cluster leaves behind (gathers given up on, closed connections)."""
+    loop = getattr(client.loop, "asyncio_loop", None)
+    if loop is None:  # pragma: no cover - another event loop
+        return
+
+    def handler(loop, context):
+        exc = context.get("exception")
+        if exc is None or type(exc).__name__ in _LEFTOVERS or isinstance(exc, OSError):
+            return
+        loop.default_exception_handler(context)
+
+    loop.set_exception_handler(handler)
+
+
+#: What a lost cluster leaves in the client's event loop, reported by this module instead.
+_LEFTOVERS = {"AllExit", "CancelledError", "FutureCancelledError", "CommClosedError"}
+
+
 class DaskExecutor:
     """Send items to a Dask distributed cluster (the :class:`anmrehab.parallel.Executor`
     interface: ``map_unordered``, ``close``, a context manager). Every fault is a
@@ -254,6 +274,9 @@ class DaskExecutor:
             raise
         self.workers = max(1, sum(self._client.nthreads().values()))
         self.description = f"dask ({address}, {self.workers} worker threads)"
+        _quiet_loop(self._client)
+        self._down_since = self._empty_since = None
+        self._next_count = 0.0
 
     # ------------------------------------------------------------------ health
     def _count_workers(self) -> int | None:
@@ -285,37 +308,61 @@ class DaskExecutor:
             resumable=True,
         )
 
+    def _check(self) -> None:
+        """Raise the fault if the scheduler has been unreachable for :data:`LOST_TIMEOUT_S`,
+        or the cluster without workers for ``worker_timeout`` (called while waiting)."""
+        now = time.monotonic()
+        if self._client is None or self._client.status != "running":
+            self._down_since = self._down_since or now
+            if now - self._down_since > LOST_TIMEOUT_S:
+                raise self._lost()
+            return
+        self._down_since = None
+        if now < self._next_count:
+            return
+        self._next_count = now + COUNT_S
+        n = self._count_workers()
+        if n == 0:
+            self._empty_since = self._empty_since or now
+            if now - self._empty_since > self.worker_timeout:
+                raise self._no_workers()
+        elif n is not None:
+            self._empty_since = None
+
     def _result(self, fut):
-        """The result of a finished future, or the fault as a :class:`ClusterError`."""
+        """The result of a finished future (fetched again while the cluster is healthy: a
+        result on a worker that died is computed again elsewhere), or the fault as a
+        :class:`ClusterError`."""
         distributed = self._distributed
-        if fut.status == "cancelled":
-            raise self._lost()
-        try:
-            return fut.result(timeout=max(30.0, self.worker_timeout))
-        except distributed.client.FutureCancelledError:
-            raise self._lost() from None
-        except TimeoutError:
-            raise self._lost() from None
-        except distributed.KilledWorker as exc:
-            raise ClusterError(
-                f"a run made Dask workers of {self.address} die several times (killed, or out "
-                f"of memory: {exc}); give the workers more memory, or run it with --workers; "
-                f"the finished runs are recorded: rerun the same command to resume",
-                resumable=True,
-            ) from None
-        except OSError:
-            if self._client is not None and self._client.status == "running":
-                raise
-            raise self._lost() from None
-        except ImportError as exc:
-            if "anmrehab" not in str(exc):
-                raise
-            raise ClusterError(
-                f"a Dask worker of {self.address} cannot import anmrehab ({exc}); install "
-                f"anmrehab {__version__} on every worker and rerun the same command to "
-                f"resume",
-                resumable=True,
-            ) from None
+        while True:
+            if fut.status == "cancelled":
+                raise self._lost()
+            try:
+                return fut.result(timeout=COUNT_S)
+            except TimeoutError:
+                self._check()
+            except distributed.client.FutureCancelledError:
+                raise self._lost() from None
+            except distributed.KilledWorker as exc:
+                raise ClusterError(
+                    f"a run made Dask workers of {self.address} die several times (killed, or "
+                    f"out of memory: {exc}); give the workers more memory, or run it with "
+                    f"--workers; the finished runs are recorded: rerun the same command to "
+                    f"resume",
+                    resumable=True,
+                ) from None
+            except distributed.comm.CommClosedError:  # the scheduler or a worker went away
+                time.sleep(POLL_S)
+                self._check()
+            except ImportError as exc:
+                if "anmrehab" not in str(exc):
+                    raise
+                raise ClusterError(
+                    f"a Dask worker of {self.address} cannot import anmrehab ({exc}); install "
+                    f"anmrehab {__version__} on every worker and rerun the same command to "
+                    f"resume",
+                    resumable=True,
+                ) from None
 
     # ------------------------------------------------------------------ the runs
     def map_unordered(self, fn, items):
@@ -327,8 +374,8 @@ class DaskExecutor:
         index = {fut.key: i for i, fut in enumerate(futures)}
         done = self._distributed.as_completed(futures, loop=client.loop)
         left = len(futures)
-        down_since = empty_since = None
-        next_count = time.monotonic() + COUNT_S
+        self._down_since = self._empty_since = None
+        self._next_count = time.monotonic() + COUNT_S
         try:
             while left:
                 if done.has_ready():
@@ -337,22 +384,7 @@ class DaskExecutor:
                         yield items[index[fut.key]], self._result(fut)
                     continue
                 time.sleep(POLL_S)
-                now = time.monotonic()
-                if client.status != "running":
-                    down_since = down_since or now
-                    if now - down_since > LOST_TIMEOUT_S:
-                        raise self._lost()
-                    continue
-                down_since = None
-                if now >= next_count:
-                    next_count = now + COUNT_S
-                    n = self._count_workers()
-                    if n == 0:
-                        empty_since = empty_since or now
-                        if now - empty_since > self.worker_timeout:
-                            raise self._no_workers()
-                    elif n is not None:
-                        empty_since = None
+                self._check()
         finally:
             if client.status == "running":
                 try:

@@ -45,6 +45,8 @@ from anmrehab.tasks import make_task
 __all__ = ["COMMAND", "RunResult", "check_fits", "default_params", "learn_run", "resume_run"]
 
 COMMAND = "anmrehab learn"
+#: The largest run.json ``--resume`` reads (one holds a few KiB).
+MAX_RUN_JSON_BYTES = 16 << 20
 #: The largest checkpoint ``--init`` reads (the paper's configuration saves about 100 KiB).
 MAX_CHECKPOINT_BYTES = 1 << 30
 RUN_JSON = "run.json"
@@ -264,8 +266,9 @@ def resume_run(
     the folder must be one :func:`learn_run` wrote, and writable."""
     out = check_resume(out, COMMAND)
     try:
+        check_input_file(out / RUN_JSON, max_bytes=MAX_RUN_JSON_BYTES, raise_with="")
         meta = json.loads((out / RUN_JSON).read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+    except (OSError, ValueError) as exc:
         raise OptionError(
             f"--resume {out}: {RUN_JSON} is unreadable ({getattr(exc, 'msg', exc)}); the run "
             f"cannot be continued: start a new one with --out"

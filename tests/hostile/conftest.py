@@ -166,6 +166,14 @@ def box(tmp_path_factory) -> dict[str, Path]:
     d["bad_run"] = root / "bad_run"
     d["bad_run"].mkdir()
     _csv(d["bad_run"] / "run.json", "{ cut short")
+    d["zero_run"] = root / "zero_run"
+    d["zero_run"].mkdir()
+    (d["zero_run"] / "run.json").symlink_to("/dev/zero")
+    # limits files
+    d["latin1_toml"] = root / "latin1.toml"
+    d["latin1_toml"].write_bytes("max_speed = 20 # é\n".encode("latin-1"))
+    d["bad_toml"] = _csv(root / "bad.toml", "max_speed = = 3\n")
+    d["odd_toml"] = _csv(root / "odd.toml", "max_sped = 3\n")
     return d
 
 

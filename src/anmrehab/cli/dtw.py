@@ -6,6 +6,7 @@ from __future__ import annotations
 import click
 
 from anmrehab.cli.app import command
+from anmrehab.cli.options import max_rows_option
 
 
 @command("dtw", run="anmrehab.cli.run.dtw:dtw")
@@ -22,14 +23,7 @@ from anmrehab.cli.app import command
     default=None,
     help="FastDTW radius (integer >= 1, default 1); only with --fast.",
 )
-@click.option(
-    "--max-rows",
-    type=click.IntRange(min=2),
-    default=None,
-    metavar="N",
-    help="Refuse files of more than N rows [default: 20,000, or the variable "
-    "ANMREHAB_MAX_ROWS]; exact DTW takes time N × M.",
-)
+@max_rows_option("exact DTW takes time N × M")
 def dtw_command():
     """Print the DTW between two trajectory CSVs (x, y, z per axis, summed; Eq. 3).
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import click
 
 from anmrehab.cli.app import command
-from anmrehab.cli.options import force_option
+from anmrehab.cli.options import force_option, max_rows_option
 
 NEEDED = "Required, unless --resume."
 
@@ -61,14 +61,7 @@ NEEDED = "Required, unless --resume."
     metavar="NAME=VALUE",
     help="Override an ANM parameter (see docs/parameters.md); repeatable.",
 )
-@click.option(
-    "--max-rows",
-    type=click.IntRange(min=2),
-    default=None,
-    metavar="N",
-    help="Refuse trajectory files of more than N rows [default: 20,000, or the variable "
-    "ANMREHAB_MAX_ROWS].",
-)
+@max_rows_option("learning takes time that grows with the square of the length")
 @click.option("--no-plot", is_flag=True, help="Skip learning.png.")
 @force_option
 def learn_command():

@@ -6,7 +6,7 @@ import click
 
 from anmrehab.cli.app import load
 
-__all__ = ["executor_options", "force_option", "normalised", "out_option"]
+__all__ = ["executor_options", "force_option", "max_rows_option", "normalised", "out_option"]
 
 WORKERS_HELP = (
     "Local worker processes [default: every core; at most the cores]; 1 runs serially in "
@@ -29,6 +29,18 @@ def executor_options(fn):
     )
     return click.option("--workers", type=click.IntRange(min=1), default=None, help=WORKERS_HELP)(
         fn
+    )
+
+
+def max_rows_option(what: str):
+    """``--max-rows N``: the row limit of the trajectory files read (``what``: why it matters)."""
+    return click.option(
+        "--max-rows",
+        type=click.IntRange(min=2),
+        default=None,
+        metavar="N",
+        help=f"Refuse trajectory files of more than N rows [default: 20,000, or the variable "
+        f"ANMREHAB_MAX_ROWS]; {what}.",
     )
 
 

@@ -44,6 +44,7 @@ import numpy as np
 import yaml
 
 from anmrehab.arm import joints
+from anmrehab.data.reading import check_input_file
 from anmrehab.errors import OptionError
 
 __all__ = [
@@ -336,10 +337,17 @@ _TOP = ("max_speed", "max_acceleration", "joints", "workspace")
 _PER_JOINT = ("range", "max_speed", "max_acceleration")
 
 
+#: The largest limits file read (a real one is a few hundred bytes).
+MAX_LIMITS_BYTES = 1 << 20
+
+
 def _read(path: Path) -> dict:
     suffix = path.suffix.lower()
     try:
+        check_input_file(path, max_bytes=MAX_LIMITS_BYTES, raise_with="give a smaller one")
         text = path.read_text(encoding="utf-8")
+    except ValueError as exc:  # not a regular file, too large, or not UTF-8
+        raise LimitsError(f"--limits {path}: {exc}") from None
     except OSError as exc:
         raise LimitsError(f"--limits {path}: cannot read it ({exc.strerror or exc})") from None
     try:

@@ -5,26 +5,19 @@ from __future__ import annotations
 import time
 
 import click
-from rich.console import Console
 
 from anmrehab.baselines.cmaes import require_cma
-from anmrehab.cli.run.progress import PRELOAD, run_progress, runs_line
+from anmrehab.cli.run.progress import PRELOAD, run_progress, runs_line, start
 from anmrehab.experiments.compare import compare as run_compare
 from anmrehab.experiments.compare import get_scale
 from anmrehab.experiments.compare.reproduce import COMMAND
-from anmrehab.folders import check_output
-from anmrehab.parallel import make_executor, parse_scheduler
+from anmrehab.parallel import make_executor
 
 
 def compare(suite, scale, seeds, data, workers, scheduler, out, no_plot, force) -> None:
-    t0 = time.perf_counter()
-    sc = get_scale(scale)  # bad options fail at once, before any work
-    if scheduler is not None:
-        parse_scheduler(scheduler)
     require_cma()
-    check_output(out, COMMAND, force=force)
+    t0, sc, console = start(get_scale, scale, scheduler, out, COMMAND, force)
     n_seeds = sc.default_seeds if seeds is None else seeds
-    console = Console(stderr=True)
     label = "of {task.total:,.0f} evaluations"
     with (
         make_executor(workers, scheduler, preload=PRELOAD) as ex,

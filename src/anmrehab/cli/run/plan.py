@@ -8,11 +8,13 @@ import warnings
 import click
 import numpy as np
 from rich.console import Console
+from rich.progress import TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from anmrehab.anm.memory import memory_estimate
 from anmrehab.baselines.cmaes import require_cma
 from anmrehab.cli.run.data import toronto_dataset
+from anmrehab.cli.run.progress import Display
 from anmrehab.errors import OptionError
 from anmrehab.experiments.toronto import get_scale
 from anmrehab.folders import check_output, folder_error
@@ -122,19 +124,36 @@ def plan(
         what=f"learning the plan's stages at scale {sc.name}",
         fix="use another scale",
     )
-    plan = make_plan(
-        source,
-        k=k,
-        seed=seed,
-        params=sc.params(),
-        stage_input=stage_input,
-        stop=sc.stop,
-        warm_start=warm_start,
-        warm_cycles=sc.adaptive_cycles,
-        learner=learner,
-        stage_evals=stage_evals,
-        limits=limits,
+    display = Display(
+        Console(stderr=True),
+        [
+            TextColumn("[bold]plan: cycle {task.completed:,.0f}"),
+            TextColumn("best DTW {task.fields[best]:.4f}"),
+            TimeElapsedColumn(),
+        ],
+        lambda f: f"plan: cycle {f['completed']:,}, best DTW {f['best']:.4f}",
+        total=None,
+        best=float("nan"),
     )
+
+    def on_cycle(anm):
+        display.update(completed=anm.state.cycle, best=anm.state.elite_fitness)
+
+    with display:
+        plan = make_plan(
+            source,
+            k=k,
+            seed=seed,
+            params=sc.params(),
+            stage_input=stage_input,
+            stop=sc.stop,
+            warm_start=warm_start,
+            warm_cycles=sc.adaptive_cycles,
+            learner=learner,
+            stage_evals=stage_evals,
+            limits=limits,
+            callback=on_cycle,
+        )
     plan.settings.update({"scale": sc.name, "data": info})
     plan.timings = {"data_s": t1 - t0, "match_s": t2 - t1, **plan.timings}
     command = (

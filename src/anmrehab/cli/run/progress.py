@@ -16,12 +16,15 @@ from collections.abc import Callable
 from contextlib import contextmanager
 
 import click
+from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from anmrehab.cli.app import fail
 from anmrehab.errors import ClusterError
+from anmrehab.folders import check_output
+from anmrehab.parallel import parse_scheduler
 
-__all__ = ["PRELOAD", "Display", "interval", "run_progress", "runs_line"]
+__all__ = ["PRELOAD", "Display", "interval", "run_progress", "runs_line", "start"]
 
 #: What a worker process imports once: the chain executor and everything it runs.
 PRELOAD = ("anmrehab.experiments.framework.chain",)
@@ -46,7 +49,8 @@ class Display:
     """One progress display: ``columns`` as a rich bar on a terminal; elsewhere
     ``line(fields)`` printed as ``anmrehab: <line>`` every :func:`interval` seconds.
 
-    ``fields`` hold ``completed`` and ``total`` and whatever the columns and the line read.
+    ``fields`` hold ``completed`` and ``total`` (None: unknown, no percentage) and whatever
+    the columns and the line read.
     """
 
     def __init__(self, console, columns, line: Callable[[dict], str], **fields):
@@ -81,10 +85,11 @@ class Display:
         if now - self._last >= self._every:
             self._last = now
             f = self.fields
-            share = 100.0 * f["completed"] / max(f["total"], 1)
+            share = (
+                "" if f["total"] is None else f"{100 * f['completed'] / max(f['total'], 1):.0f}%, "
+            )
             click.echo(
-                f"anmrehab: {self._line(f)} ({share:.0f}%, {_clock(now - self._t0)} elapsed)",
-                err=True,
+                f"anmrehab: {self._line(f)} ({share}{_clock(now - self._t0)} elapsed)", err=True
             )
 
 
@@ -134,6 +139,17 @@ def run_progress(console, label: str, *, out, eta: bool = True):
         if not exc.resumable:
             raise
         fail(f"{exc} ({recorded()})")
+
+
+def start(get_scale, scale: str, scheduler: str | None, out, command: str, force: bool):
+    """What a reproduction checks before any work: the scale, the scheduler's address and the
+    output folder; returns ``(start time, scale, console)``."""
+    t0 = time.perf_counter()
+    sc = get_scale(scale)
+    if scheduler is not None:
+        parse_scheduler(scheduler)
+    check_output(out, command, force=force)
+    return t0, sc, Console(stderr=True)
 
 
 def runs_line(outcome, amount: str, seconds: float, executor) -> str:

@@ -5,18 +5,16 @@ from __future__ import annotations
 import time
 
 import click
-from rich.console import Console
 
 from anmrehab.cli.run.data import toronto_dataset
-from anmrehab.cli.run.progress import PRELOAD, run_progress, runs_line
+from anmrehab.cli.run.progress import PRELOAD, run_progress, runs_line, start
 from anmrehab.experiments.reproduce import COMMAND as WORLD
 from anmrehab.experiments.reproduce import reproduce_world
 from anmrehab.experiments.scales import get_scale as get_world_scale
 from anmrehab.experiments.toronto import get_scale as get_toronto_scale
 from anmrehab.experiments.toronto import prepare, reproduce_toronto
 from anmrehab.experiments.toronto.reproduce import COMMAND as TORONTO
-from anmrehab.folders import check_output
-from anmrehab.parallel import make_executor, parse_scheduler
+from anmrehab.parallel import make_executor
 
 
 def _findings(outcome, ids, *, prefix: bool) -> list[str]:
@@ -29,13 +27,8 @@ def _findings(outcome, ids, *, prefix: bool) -> list[str]:
 
 
 def world(scale, seeds, workers, scheduler, out, no_plot, force) -> None:
-    t0 = time.perf_counter()
-    sc = get_world_scale(scale)  # bad options fail at once, before any work
-    if scheduler is not None:
-        parse_scheduler(scheduler)
-    check_output(out, WORLD, force=force)
+    t0, sc, console = start(get_world_scale, scale, scheduler, out, WORLD, force)
     n_seeds = sc.default_seeds if seeds is None else seeds
-    console = Console(stderr=True)
     label = "of {task.total:,.0f} cycles"
     with (
         make_executor(workers, scheduler, preload=PRELOAD) as ex,
@@ -52,13 +45,8 @@ def world(scale, seeds, workers, scheduler, out, no_plot, force) -> None:
 
 
 def toronto(scale, seeds, trsp, bounds_scope, workers, scheduler, out, no_plot, force) -> None:
-    t0 = time.perf_counter()
-    sc = get_toronto_scale(scale)  # bad options fail at once, before any work
-    if scheduler is not None:
-        parse_scheduler(scheduler)
-    check_output(out, TORONTO, force=force)
+    t0, sc, console = start(get_toronto_scale, scale, scheduler, out, TORONTO, force)
     n_seeds = sc.default_seeds if seeds is None else seeds
-    console = Console(stderr=True)
     ds, info, _ = toronto_dataset(trsp, console)
     data = prepare(ds, info, bounds_scope=bounds_scope)
     label = "of ≤ {task.total:,.0f} cycles"

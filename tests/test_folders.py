@@ -48,7 +48,7 @@ def test_every_output_has_its_marker_among_its_names():
 def test_resume_needs_the_marker(tmp_path):
     with pytest.raises(OptionError, match="no such folder"):
         check_resume(tmp_path / "nowhere", "anmrehab learn")
-    with pytest.raises(OptionError, match="no run.json"):
+    with pytest.raises(OptionError, match=r"no run\.json"):
         check_resume(tmp_path, "anmrehab learn")
     (tmp_path / "run.json").write_text("{}")
     assert check_resume(tmp_path, "anmrehab learn") == tmp_path

@@ -37,9 +37,10 @@ from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any
 
-from anmrehab.cluster import DaskExecutor, parse_scheduler
+from anmrehab.cluster import DaskExecutor
 from anmrehab.errors import OptionError
 from anmrehab.resources import available_cores, cap_workers
+from anmrehab.scheduler import parse_scheduler
 
 __all__ = [
     "DaskExecutor",

@@ -186,6 +186,8 @@ class ProcessExecutor(Executor):
         if pool is None:
             return
         if abort:
+            # concurrent.futures has no public way to stop running work before Python 3.14
+            # (terminate_workers); its pool keeps the worker processes in ``_processes``
             processes = list((getattr(pool, "_processes", None) or {}).values())
             pool.shutdown(wait=False, cancel_futures=True)
             for proc in processes:

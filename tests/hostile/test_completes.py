@@ -13,6 +13,7 @@ import warnings
 import pytest
 
 from anmrehab import parallel
+from anmrehab.cli.app import COMMANDS
 from anmrehab.resources import available_cores
 from tests.hostile.conftest import check_refused, run_cli
 
@@ -148,8 +149,10 @@ def test_cma_missing_is_one_line_before_any_work(tmp_path, capsys, monkeypatch):
 
 @pytest.mark.parametrize(
     "argv",
-    [["--help"], ["learn", "--help"], ["reproduce", "world", "--help"], ["lern"],
-     ["learn", "--cycles", "0"]],
+    [["--help"], ["--version"], *([c, "--help"] for c in COMMANDS),
+     *(["reproduce", c, "--help"] for c in ("world", "toronto")),
+     *(["trsp", c, "--help"] for c in ("info", "synth", "cluster", "match")),
+     ["lern"], ["learn", "--cycles", "0"], ["plan", "--patient", "P04"]],
 )  # fmt: skip
 def test_help_and_usage_errors_import_nothing_heavy(argv):
     code = (

@@ -3,7 +3,8 @@ written whole."""
 
 from __future__ import annotations
 
-import os
+import tempfile
+from pathlib import Path
 
 import pytest
 
@@ -78,20 +79,23 @@ def test_replace_folder_drops_stale_files_and_keeps_others(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["P"]  # no temporary folder left
 
 
-def test_replace_folder_in_place_when_the_parent_is_read_only(tmp_path):
-    if os.geteuid() == 0:
-        pytest.skip("root writes into read-only folders")
-    parent = tmp_path / "ro"
-    out = parent / "P"
-    out.mkdir(parents=True)
+def test_replace_folder_in_place_when_the_parent_is_read_only(tmp_path, monkeypatch):
+    out = tmp_path / "P"
+    out.mkdir()
     (out / "plan.json").write_text("old")
     (out / "stage3_c.csv").write_text("old")
-    parent.chmod(0o555)
-    try:
-        replace_folder(out, _plan_writer(["plan.json"]), "anmrehab plan")
-    finally:
-        parent.chmod(0o755)
-    assert sorted(p.name for p in out.iterdir()) == ["plan.json"]
+    (out / "notes.txt").write_text("mine")
+    real = tempfile.mkdtemp
+
+    def no_sibling(prefix="", dir=None, **kw):  # what a read-only parent does (even to root)
+        if Path(dir) == tmp_path:
+            raise PermissionError(13, "Permission denied", str(dir))
+        return real(prefix=prefix, dir=dir, **kw)
+
+    monkeypatch.setattr(tempfile, "mkdtemp", no_sibling)
+    replace_folder(out, _plan_writer(["plan.json"]), "anmrehab plan")
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "plan.json"]
+    assert (out / "plan.json").read_text() == "plan.json"
 
 
 def test_a_failed_write_leaves_the_old_folder(tmp_path):

@@ -346,8 +346,8 @@ def _read(path: Path) -> dict:
     try:
         check_input_file(path, max_bytes=MAX_LIMITS_BYTES, raise_with="give a smaller one")
         text = path.read_text(encoding="utf-8")
-    except ValueError as exc:  # not a regular file, too large, or not UTF-8
-        raise LimitsError(f"--limits {path}: {exc}") from None
+    except ValueError as exc:  # missing, not a regular file, too large, or not UTF-8
+        raise LimitsError(f"--limits {path}: cannot read it ({exc})") from None
     except OSError as exc:
         raise LimitsError(f"--limits {path}: cannot read it ({exc.strerror or exc})") from None
     try:

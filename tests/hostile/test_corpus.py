@@ -230,8 +230,8 @@ OPTIONS = {
         "--profile",
     ),
     "trsp-cluster:k-0": (["trsp", "cluster", "{trsp}", "--k", "0", "--out", "{OUT}"], "--k"),
-    "trsp-match:no-movement": (
-        ["trsp", "match", "{trsp}", "--side", "L", "--out", "{OUT}"],
+    "trsp-match:movement-unknown": (
+        ["trsp", "match", "{trsp}", "--movement", "Fwr_Bk", "--out", "{OUT}"],
         "--movement",
     ),
     "trsp-info:missing": (["trsp", "info", "{TMP}/nowhere"], "nowhere"),

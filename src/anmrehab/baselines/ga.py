@@ -18,7 +18,8 @@ ANM (``ANMParams``)                          plain GA
 a neuron (32 per subnet)                     a control point (G × ``n_controls``: 4 × 8 = 32
                                              on the arm)
 ``p_neuron_mutation``: each neuron of a      each control point of a mutated copy is
-mutated copy is mutated with p = 0.4         mutated with the same p
+mutated copy is mutated with p (0.4 when     mutated with p = ``p_gene`` = 0.4
+the GA was written, 0.6 since; see below)
 copy j mutates class (j + cycle) mod 4 of    copy j uses step class (j + generation) mod 4:
 MAP, type, readin, readout                   a Gaussian step of σ = ``steps[class]`` (in units
                                              of the output range), clipped to [0, 1]
@@ -27,8 +28,13 @@ reference level: masks, ``p_mask_flip``,     none: there are no neurons to enabl
 initial population: random neurons           uniform random control points in [0, 1]
 =========================================  ==================================================
 
-Like the ANM, it re-evaluates the unmutated copy of the elite each generation (one of the 8
-evaluations), so both spend their budgets the same way. A warm start carries the population and
+``p_gene`` is the ANM's mutation rate at the time the GA was written. When the ANM's default
+moved to 0.6 (with its time-aligned decoding, ``docs/deviations.md``) the GA kept 0.4, so that
+tuning the ANM never changes its baseline.
+
+It re-evaluates the unmutated copy of the elite each generation (one of the 8 evaluations), as
+the ANM did before ``skip_repeats``; the GA was written that way and is kept that way
+(``docs/baselines.md``, "How fair is this?"). A warm start carries the population and
 the elite; the elite is evaluated on the new task (the carry-over) and the generation counter
 carries on, as the ANM's cycle counter does.
 """
@@ -80,15 +86,19 @@ class GAState:
 class GeneticAlgorithm:
     """The ANM's evolutionary loop on control points (see the module docstring)."""
 
-    #: Population size and mutation rate come from here (``n_subnets``, ``p_neuron_mutation``).
+    #: The population size comes from here (``n_subnets``).
     params: ANMParams = field(default_factory=ANMParams)
     n_controls: int = DEFAULT_CONTROLS
+    #: Chance each control point of a mutated copy is mutated (see the module docstring).
+    p_gene: float = 0.4
     steps: tuple[float, ...] = DEFAULT_STEPS
 
     kind = LEARNER
 
     def __post_init__(self):
         check_controls(self.n_controls)
+        if not 0.0 <= self.p_gene <= 1.0:
+            raise OptionError(f"ga: p_gene must be in [0, 1], got {self.p_gene!r}")
         if len(self.steps) < 1 or any(not s > 0 for s in self.steps):
             raise OptionError(f"ga: steps must be one or more σ > 0, got {self.steps!r}")
 
@@ -96,7 +106,7 @@ class GeneticAlgorithm:
         check_run_args(self, task, budget, rng, start)
         ev = Evaluator(task, budget)
         s_pop = int(self.params.n_subnets)
-        p_gene = float(self.params.p_neuron_mutation)
+        p_gene = float(self.p_gene)
         g, k = int(ev.n_groups), self.n_controls
         bounds = np.asarray(ev.output_bounds, float)
         w = interpolation_matrix(k, int(ev.n_out))

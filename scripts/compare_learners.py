@@ -54,6 +54,8 @@ CHOOSING = ("world",)
 
 # ----------------------------------------------------------------------------- settings
 def parse_value(raw: str):
+    if raw.lower() in ("none", "null"):
+        return None
     for cast in (int, float):
         try:
             return cast(raw)

@@ -276,3 +276,14 @@ def test_cli_init_with_a_checkpoint_that_does_not_fit(tmp_path, files, capsys):
     )
     assert code == 2 and "this checkpoint is for another task" in err and "Traceback" not in err
     assert "use --task cartesian" in err and err.count("\n") == 1
+
+
+def test_set_reads_an_optional_field_and_none():
+    from anmrehab.anm.params import ANMParams
+    from anmrehab.cli.run.learn import _parse_sets
+
+    base = ANMParams()
+    assert _parse_sets(("reference_block=none",), base).reference_block is None
+    assert _parse_sets(("reference_block=8",), base.replace(reference_block=None)).reference_block == 8
+    p = _parse_sets(("skip_repeats=0", "decode=index", "p_neuron_mutation=0.4"), base)
+    assert (p.skip_repeats, p.decode, p.p_neuron_mutation) == (False, "index", 0.4)

@@ -77,7 +77,8 @@ def test_api(name, kind):
 
 @pytest.mark.parametrize("name", learner_names("learner"))
 def test_budget_exact(name):
-    """Baselines use every evaluation; the ANM only whole cycles (floor to 4 here)."""
+    """Baselines use every evaluation; the ANM only whole cycles (floor to 4 here), and with
+    skip_repeats it stops less than one cycle's worth short."""
     task = cart_task()
     for budget in (1, 5, 37):
         h = learner(name).run(task, budget, np.random.default_rng(1))
@@ -85,7 +86,12 @@ def test_budget_exact(name):
         if expect == 0:
             assert h.n_evals == 0 and np.isnan(h.final)
             continue
-        assert h.n_evals == expect, (name, budget)
+        if name == "anm":
+            assert budget - 4 < h.n_evals <= budget, budget
+            every = make_learner("anm", params=SMALL.replace(skip_repeats=False))
+            assert every.run(task, budget, np.random.default_rng(1)).n_evals == expect
+        else:
+            assert h.n_evals == expect, (name, budget)
 
 
 @pytest.mark.parametrize("name", learner_names("bound"))
@@ -146,7 +152,11 @@ def test_warm_start(name):
         return
     assert h2.carry_over == pytest.approx(dst.fitness(h1.sequences), abs=1e-9)
     assert h2.best[0] <= h2.carry_over
-    assert h2.n_evals == 32
+    # the ANM skips repeated outputs and stops short of a whole cycle (4 evaluations here)
+    if name == "anm":
+        assert 32 - 4 < h2.n_evals <= 32
+    else:
+        assert h2.n_evals == 32
     # the carried state is not changed by the warm start
     h2b = lrn.run(dst, 32, np.random.default_rng(1), start=h1)
     np.testing.assert_array_equal(h2.best, h2b.best)
@@ -155,11 +165,18 @@ def test_warm_start(name):
 def test_anm_history_matches_its_cycles():
     """Best-so-far per evaluation agrees with the ANM's own per-cycle history; a warm start
     carries the cycle counter on."""
-    h = learner("anm").run(arm_task(), BUDGET, np.random.default_rng(0))
+    every = make_learner("anm", params=SMALL.replace(skip_repeats=False))
+    h = every.run(arm_task(), BUDGET, np.random.default_rng(0))
     per_cycle = np.asarray(h.state.history_fitness)
     np.testing.assert_array_equal(h.best[3::4], per_cycle)
-    h2 = learner("anm").run(arm_task("up-lift"), 16, np.random.default_rng(0), start=h)
+    h2 = every.run(arm_task("up-lift"), 16, np.random.default_rng(0), start=h)
     assert h2.state.cycle == BUDGET // 4 + 4 and h.state.cycle == BUDGET // 4
+    # skipping repeats: the same cycles for fewer evaluations, so more cycles in the budget
+    hs = learner("anm").run(arm_task(), BUDGET, np.random.default_rng(0))
+    cycles = np.asarray(hs.state.history_fitness)
+    assert hs.state.cycle > h.state.cycle
+    np.testing.assert_array_equal(cycles[: per_cycle.size], per_cycle)
+    assert hs.final == cycles[-1] and set(cycles) <= set(hs.best)
 
 
 def test_warm_start_only_from_own_state():

@@ -51,7 +51,10 @@ def test_every_learner_spends_its_budget(world_smoke):
         for leg in rec["stages"]:
             if learner in compare.BOUNDS:
                 assert leg["n_evals"] == 1
-            else:  # smoke: 4 evaluations per ANM cycle, budgets are whole cycles
+            elif learner == "anm":  # smoke: at most 4 evaluations a cycle (repeats are free)
+                assert leg["budget"] - 4 < leg["n_evals"] <= leg["budget"]
+                assert leg["budget"] % 4 == 0
+            else:
                 assert leg["n_evals"] == leg["budget"] and leg["budget"] % 4 == 0
             assert leg["wall_s"] >= 0
 
@@ -75,7 +78,10 @@ def test_transfer_source_is_the_beginning_of_the_world_run(world_smoke):
         src = store.load(by_name[f"transfer/{learner}/from-{compare.SOURCE}.s0"])["stages"][0]
         full = store.load(by_name[f"world/{learner}/{compare.SOURCE}.s0"])["stages"][0]
         h_src, h_full = compare.leg_history(src), compare.leg_history(full)
-        np.testing.assert_array_equal(h_src, h_full[: h_src.size])
+        n = src["n_evals"]  # what the source spent (the ANM may stop short of its budget)
+        assert n > 0 and h_src.size == src["budget"]
+        np.testing.assert_array_equal(h_src[:n], h_full[:n])
+        assert np.all(h_src[n:] == h_src[n - 1])  # held at its final value
 
 
 def test_rerun_skips_done_and_refuses_other_settings(world_smoke, capsys):

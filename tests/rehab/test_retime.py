@@ -44,3 +44,21 @@ def test_a_gentle_path_keeps_its_timing():
 def test_jerk_is_reported():
     r = retime(_jagged(), 0.1, 30.0, 60.0)
     assert r.peak_jerk.shape == (5,) and np.all(r.peak_jerk > 0)
+
+
+def test_the_shape_preserving_path_stays_between_its_waypoints():
+    """A sharp corner: the C² spline overshoots the waypoints' range, pchip does not, and both
+    keep the limits and pass through every waypoint."""
+    q = np.zeros((12, 2))
+    q[6:, 0] = 40.0  # a step: the spline rings around it
+    q[:, 1] = np.linspace(0, 10, 12)
+    v, a = np.array([60.0, 60.0]), np.array([200.0, 200.0])
+    spline = retime(q, 0.1, v, a)
+    pchip = retime(q, 0.1, v, a, path="pchip")
+    assert spline.positions[:, 0].min() < -0.5 or spline.positions[:, 0].max() > 40.5
+    assert pchip.positions[:, 0].min() >= -1e-6 and pchip.positions[:, 0].max() <= 40 + 1e-6
+    assert np.all(np.abs(pchip.velocities) <= v * 1.001)
+    assert np.all(np.abs(pchip.accelerations) <= a * 1.02)
+    np.testing.assert_allclose(pchip.path.joints(pchip.original_times), q, atol=1e-9)
+    with pytest.raises(Exception, match="path must be one of"):
+        retime(q, 0.1, v, a, path="linear")

@@ -25,7 +25,13 @@ __all__ = ["LEGACY", "ANMParams", "params_markdown"]
 
 #: Fields added after the first release, with the value that reproduces what a stored dict
 #: written without them meant (before ``decode`` existed, every run decoded by index).
-LEGACY = {"decode": "index", "n_controls": 8, "control_interp": "linear", "skip_repeats": False}
+LEGACY = {
+    "decode": "index",
+    "n_controls": 8,
+    "control_interp": "linear",
+    "reference_block": None,
+    "skip_repeats": False,
+}
 
 
 def _p(default, source: str, doc: str, **kw):
@@ -76,12 +82,13 @@ class ANMParams:
         choices=("task", "paper"),
     )
     decode: str = _p(
-        "index",
+        "time",
         "default",
         "How a group's m interval values become n_out samples: 'index' (spread by index), "
         "'controls' (index-resampled, averaged into n_controls cells, interpolated back) or "
         "'time' (time-aligned: cell i takes the intervals whose midpoints fall near knot i of "
-        "the window; empty cells interpolated). See docs/anm.md, Decoding.",
+        "the window; empty cells interpolated). 'time' was chosen over 300 paired runs per setting; "
+        "see docs/deviations.md, The decoding, chosen by measurement.",
         choices=("index", "controls", "time"),
     )
     n_controls: int = _p(
@@ -103,21 +110,21 @@ class ANMParams:
 
     # --- docs/model.md §6-7 evolution
     p_neuron_mutation: float = _p(
-        0.4,
+        0.6,
         "default",
-        "Chance each neuron of a mutated copy is mutated (in one class). Our first 0.2 measured "
-        "worse over 200 paired runs (docs/deviations.md).",
+        "Chance each neuron of a mutated copy is mutated (in one class). 0.6 measured better "
+        "than 0.1, 0.2, 0.4 and 0.8 with the time-aligned decoding (docs/deviations.md).",
     )
     p_mask_flip: float = _p(1 / 32, "default", "Chance each mask bit flips (at least one flips).")
     block: int = _p(16, "default", "Cytoskeletal cycles per block (the level that learns first).")
     reference_block: int | None = _p(
-        None,
+        4,
         "default",
         "Reference cycles after each cytoskeletal block; None: as many as `block`; 0: the "
-        "masks never learn.",
+        "masks never learn. 4 measured better than 16 (docs/deviations.md).",
     )
     skip_repeats: bool = _p(
-        False,
+        True,
         "default",
         "Do not score again an output identical to the elite's (the unmutated copy, a neutral "
         "mutation): it gets the elite's known DTW and costs no fitness evaluation. Every "

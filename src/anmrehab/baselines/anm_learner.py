@@ -4,7 +4,12 @@ It is :class:`anmrehab.anm.ANM`, unchanged, learning against an
 :class:`~anmrehab.baselines.base.Evaluator`: cycles run while the budget still holds a whole
 cycle's evaluations (a cytoskeletal cycle evaluates ``params.n_subnets`` subnets, a reference
 cycle ``params.n_high_level`` masks; 8 each by default), so a budget that is not a multiple of
-8 is used only down to the last whole cycle.
+8 is used only down to the last whole cycle. With ``skip_repeats`` (the default) a cycle spends
+only the evaluations of its candidates whose output differs from the elite's, so it usually
+costs fewer than 8, and a run stops once the budget left might not hold a whole cycle: it ends
+up to 7 evaluations short of its budget, and its best after those is its final value. A run
+also stops after :data:`STALL_CYCLES` cycles in a row that spent no evaluation, so that a
+population whose every mutation is neutral (which costs nothing) cannot loop for ever.
 
 A task whose G groups do not divide ``neurons_per_subnet`` gets the next multiple of G (33 for
 a Cartesian task with G = 3, docs/model.md §1). A warm start is the ANM's own transfer: the
@@ -30,7 +35,10 @@ from anmrehab.baselines.base import (
     register,
 )
 
-__all__ = ["ANMLearner", "params_for"]
+__all__ = ["STALL_CYCLES", "ANMLearner", "params_for"]
+
+#: With ``skip_repeats``, a run stops after this many cycles in a row without one evaluation.
+STALL_CYCLES = 1000
 
 
 def params_for(params: ANMParams, task) -> ANMParams:
@@ -69,8 +77,11 @@ class ANMLearner:
                 state.rng = rng
                 anm = ev.carry(lambda: ANM(ev, p, state=state, transfer=True))
             cycle0 = anm.state.cycle
-            while ev.remaining >= cycle_cost(anm):
+            idle = 0
+            while ev.remaining >= cycle_cost(anm) and idle < STALL_CYCLES:
+                used = ev.used
                 anm.step()
+                idle = idle + 1 if ev.used == used else 0
             seqs = anm.best_sequences()
             output = anm.best_output()
         info = {"cycles": anm.state.cycle - cycle0, "params_digest": p.digest()}

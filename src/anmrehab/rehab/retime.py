@@ -17,6 +17,14 @@ from rest to rest (``ṡ = 0`` at both ends). Space is never clipped: the sample
 spline. The result is sampled every ``sample_period`` seconds with positions, velocities and
 accelerations, the form a joint-trajectory controller takes (:mod:`anmrehab.rehab.export`).
 
+A cubic spline can overshoot its waypoints where the path turns sharply (a learned path that is
+piecewise linear between control points has such corners), and so leave the patient's range of
+motion between two waypoints that lie inside it. ``path="pchip"`` uses instead the
+shape-preserving piecewise cubic Hermite interpolant (``scipy.interpolate.PchipInterpolator``):
+between two waypoints each joint stays between their two values, so it never leaves a range
+that holds the waypoints. It is C¹ only (its second derivative jumps at waypoints), so the
+spline stays the first choice and ``pchip`` is the fallback (:mod:`anmrehab.rehab.robot_stage`).
+
 ``toppra`` was chosen over ``ruckig`` because it keeps the given path: Ruckig plans jerk-limited
 motions between states, and its open-source edition has no intermediate waypoints, so it
 would not follow the learned path between them (docs/plan.md).
@@ -30,11 +38,14 @@ import numpy as np
 import toppra
 import toppra.algorithm
 import toppra.constraint
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PchipInterpolator
 
 from anmrehab.errors import AnmRehabError, OptionError
 
-__all__ = ["JointPath", "RetimeError", "Retimed", "retime"]
+__all__ = ["PATHS", "JointPath", "RetimeError", "Retimed", "retime"]
+
+#: The interpolants a path can use through its waypoints (module doc).
+PATHS = ("spline", "pchip")
 
 toppra.setup_logging("WARNING")
 
@@ -49,12 +60,20 @@ class RetimeError(AnmRehabError):
 
 
 class JointPath(toppra.interpolator.AbstractGeometricPath):
-    """The spline through the waypoints, in original time ``s``, with a last virtual
-    coordinate equal to ``s`` itself (so a velocity limit of 1 on it means ``ṡ ≤ 1``)."""
+    """The interpolant through the waypoints (``kind``: the C² spline, or the shape-preserving
+    ``pchip``), in original time ``s``, with a last virtual coordinate equal to ``s`` itself
+    (so a velocity limit of 1 on it means ``ṡ ≤ 1``)."""
 
-    def __init__(self, s: np.ndarray, q: np.ndarray):
+    def __init__(self, s: np.ndarray, q: np.ndarray, kind: str = "spline"):
+        if kind not in PATHS:
+            raise OptionError(f"retime: path must be one of {', '.join(PATHS)}, got {kind!r}")
         self.s = np.asarray(s, dtype=np.float64)
-        self.spline = CubicSpline(self.s, np.asarray(q, dtype=np.float64), bc_type="not-a-knot")
+        self.kind = kind
+        q = np.asarray(q, dtype=np.float64)
+        if kind == "spline":
+            self.spline = CubicSpline(self.s, q, bc_type="not-a-knot")
+        else:
+            self.spline = PchipInterpolator(self.s, q, axis=0)
         self._dof = int(np.asarray(q).shape[1]) + 1
 
     def __call__(self, path_positions, order: int = 0) -> np.ndarray:
@@ -151,6 +170,7 @@ def retime(
     *,
     sample_period: float = 0.02,
     margin: float = MARGIN,
+    path: str = "spline",
 ) -> Retimed:
     """Retime the path through ``waypoints_deg`` (N, J), learned at one point every ``dt`` s,
     so that no joint exceeds ``max_speed`` (J,) deg/s or ``max_acceleration`` (J,) deg/s²
@@ -165,8 +185,11 @@ def retime(
     if not (dt > 0 and sample_period > 0 and 0 < margin <= 1):
         raise OptionError("retime: dt, sample_period > 0 and 0 < margin ≤ 1")
     s = np.arange(q.shape[0]) * float(dt)
-    path = JointPath(s, q)
+    path = JointPath(s, q, path)
     grid = np.linspace(s[0], s[-1], GRID_PER_SEGMENT * (q.shape[0] - 1) + 1)
+    if path.kind == "pchip":  # q'' jumps at each waypoint: constrain both sides of it
+        eps = 1e-4 * float(dt)
+        grid = np.unique(np.concatenate([grid, s[1:-1] - eps, s[1:-1] + eps]))
     traj = _solve(path, vmax, amax, grid)
     T = float(traj.duration)
     ts = np.arange(0.0, T, sample_period)

@@ -12,7 +12,8 @@ For a stage's fingertip path (N points in the arm's frame, learned at one point 
    joint: slowed down, never clipped in space.
 3. **Checks on what would be exported**, every sample of the retimed trajectory: each joint
    inside its range (the spline between waypoints included; a wider margin is tried when the
-   spline overshoots), its speed and acceleration inside the limits, the fingertip inside the
+   spline overshoots, and last the shape-preserving path, which stays between the waypoints
+   it joins: ``rehab.retime``), its speed and acceleration inside the limits, the fingertip inside the
    workspace box. Any failure refuses the stage with the first place it happens.
 
 Points the arm cannot reach at all (beyond its reach, whatever the range) are not a limit
@@ -94,6 +95,7 @@ class RobotStage:
             "refusal": self.refusal,
             "violations": [v.to_dict() for v in self.violations],
             "rom_margin_deg": self.margin_deg,
+            "path": None if self.retimed is None else self.retimed.path.kind,
         }
         if r is not None:
             out |= {
@@ -314,10 +316,16 @@ def make_robot_stage(
             return last
     if last is None:
         last = _retimed_stage(rom_ik, free, limits, dt, 0.0, sample_period, n)
+    # 4. the spline still overshoots: the shape-preserving path through the same waypoints
+    if any(v.kind == "range_of_motion" for v in last.violations) and last.margin_deg is not None:
+        ik = solve_ik(pts, tol=tol, q0=q0, limits_deg=_narrowed(limits, last.margin_deg))
+        pchip = _retimed_stage(ik, free, limits, dt, last.margin_deg, sample_period, n, "pchip")
+        if pchip.retimed is not None:
+            return pchip
     return last
 
 
-def _retimed_stage(ik, free, limits, dt, margin, sample_period, n) -> RobotStage:
+def _retimed_stage(ik, free, limits, dt, margin, sample_period, n, path="spline") -> RobotStage:
     """Retime ``ik``'s angles and check the samples; a tighter retiming margin is tried when
     discretisation lets a speed or an acceleration past its limit."""
     stage = None
@@ -330,6 +338,7 @@ def _retimed_stage(ik, free, limits, dt, margin, sample_period, n) -> RobotStage
                 limits.max_acceleration,
                 sample_period=sample_period,
                 margin=rm,
+                path=path,
             )
         except RetimeError as exc:
             v = Violation(

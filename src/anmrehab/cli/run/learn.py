@@ -36,8 +36,14 @@ def _parse_sets(pairs: tuple[str, ...], base):
             hint = f"; did you mean {close[0]!r}?" if close else f"; known: {', '.join(names)}"
             raise OptionError(f"--set {pair!r}: no parameter {key!r}{hint}")
         default = getattr(base, key)
+        optional = "None" in str(names[key].type)
+        if default is None:
+            # an optional field left at None: read the value as its declared type
+            default = 0
         try:
-            if isinstance(default, str):
+            if optional and raw.strip().lower() in ("none", "null"):
+                value = None
+            elif isinstance(default, str):
                 value = raw
             elif isinstance(default, tuple):
                 value = tuple(json.loads(raw if raw.startswith("[") else f"[{raw}]"))

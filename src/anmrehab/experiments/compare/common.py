@@ -84,8 +84,14 @@ def record_of(records, experiment, key, seed):
 
 
 def leg_history(leg: dict) -> np.ndarray:
-    """The best DTW after each evaluation of one stage (a leg) of a record."""
-    return stage_history(leg)
+    """The best DTW after each evaluation of one stage (a leg) of a record, over its whole
+    budget: a learner that stopped short of it (the ANM stops when the budget left might not
+    hold a whole cycle) keeps its final value, as it spent nothing more."""
+    h = stage_history(leg)
+    n = max(int(leg.get("budget", h.size)), h.size)
+    if h.size < n and h.size:
+        h = np.concatenate([h, np.full(n - h.size, h[-1])])
+    return h
 
 
 def leg_at(leg: dict, evals: int) -> float:

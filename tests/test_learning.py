@@ -284,6 +284,7 @@ def test_set_reads_an_optional_field_and_none():
 
     base = ANMParams()
     assert _parse_sets(("reference_block=none",), base).reference_block is None
-    assert _parse_sets(("reference_block=8",), base.replace(reference_block=None)).reference_block == 8
+    unset = base.replace(reference_block=None)
+    assert _parse_sets(("reference_block=8",), unset).reference_block == 8
     p = _parse_sets(("skip_repeats=0", "decode=index", "p_neuron_mutation=0.4"), base)
     assert (p.skip_repeats, p.decode, p.p_neuron_mutation) == (False, "index", 0.4)

@@ -73,16 +73,17 @@ def test_sigint_works_in_the_background_and_resumes(tmp_path, capsys):
          f"echo $? > '{tmp_path}/rc'"],
         stdout=subprocess.DEVNULL,
     )  # fmt: skip
-    _wait(lambda: (tmp_path / "pid").is_file() and _records(out) >= 4, 90, "4 runs recorded")
+    # generous timeouts: on a loaded 2-core machine the workers' start-up alone can take a minute
+    _wait(lambda: (tmp_path / "pid").is_file() and _records(out) >= 4, 300, "4 runs recorded")
     pid = int((tmp_path / "pid").read_text())
     family = psutil.Process(pid).children(recursive=True)
     os.kill(pid, signal.SIGINT)
-    shell.wait(timeout=30)
+    shell.wait(timeout=120)
     err = (tmp_path / "err").read_text()
     assert int((tmp_path / "rc").read_text()) == 130, err
     assert "interrupted" in err and "run the same command again" in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1, err
-    _, alive = psutil.wait_procs(family, timeout=10)
+    _, alive = psutil.wait_procs(family, timeout=60)
     assert not alive
     partial = _records(out)
     assert 4 <= partial < 6 * 16

@@ -87,8 +87,8 @@ class ANMParams:
         "How a group's m interval values become n_out samples: 'index' (spread by index), "
         "'controls' (index-resampled, averaged into n_controls cells, interpolated back) or "
         "'time' (time-aligned: cell i takes the intervals whose midpoints fall near knot i of "
-        "the window; empty cells interpolated). 'time' was chosen over 300 paired runs per setting; "
-        "see docs/deviations.md, The decoding, chosen by measurement.",
+        "the window; empty cells interpolated). 'time' was chosen over 300 paired runs per "
+        "setting; see docs/deviations.md, The decoding, chosen by measurement.",
         choices=("index", "controls", "time"),
     )
     n_controls: int = _p(

@@ -13,8 +13,8 @@ For a stage's fingertip path (N points in the arm's frame, learned at one point 
 3. **Checks on what would be exported**, every sample of the retimed trajectory: each joint
    inside its range (the spline between waypoints included; a wider margin is tried when the
    spline overshoots, and last the shape-preserving path, which stays between the waypoints
-   it joins: ``rehab.retime``), its speed and acceleration inside the limits, the fingertip inside the
-   workspace box. Any failure refuses the stage with the first place it happens.
+   it joins: ``rehab.retime``), its speed and acceleration inside the limits, the fingertip
+   inside the workspace box. Any failure refuses the stage with the first place it happens.
 
 Points the arm cannot reach at all (beyond its reach, whatever the range) are not a limit
 violation: they are kept and flagged with their residual distance, as before.

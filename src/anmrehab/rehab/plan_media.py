@@ -1,6 +1,6 @@
 """The pictures of a plan and ``plan.html``: what a therapist looks at.
 
-:func:`write_media` turns a :class:`~anmrehab.rehab.plan.Plan` into the figures
+:func:`write_media` turns a :class:`~anmrehab.rehab.plan_types.Plan` into the figures
 (:mod:`anmrehab.report.plan_figures`, :mod:`anmrehab.report.trsp_figures`), the animations of
 the arm replayed in MuJoCo (:mod:`anmrehab.arm.render`), and the offline page
 (:mod:`anmrehab.report.plan_html`). Animations play in real time (a frame every ``1/fps`` s of
@@ -24,7 +24,7 @@ from anmrehab.arm.kinematics import chain_points_reference
 from anmrehab.arm.render import ArmRenderer, RenderError
 from anmrehab.atomic import atomic_write_bytes, atomic_write_text
 from anmrehab.rehab.arm_ik import IK_JOINTS, ROBOT_SHOULDER
-from anmrehab.rehab.plan import Plan, PlanStage
+from anmrehab.rehab.plan_types import Plan, PlanStage
 from anmrehab.report.plan_figures import (
     filmstrip,
     interactive_3d,

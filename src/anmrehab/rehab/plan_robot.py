@@ -1,0 +1,69 @@
+"""The robot's side of a plan's learned stages: into the arm's frame, made safe, replayed
+(docs/plan.md).
+
+Each learned stage is moved into our arm's frame (:meth:`~anmrehab.rehab.arm_ik.BodyFrame.to_arm`)
+and made ready for the robot (:func:`~anmrehab.rehab.robot_stage.make_robot_stage`: angles
+within the patient's range, retimed, checked); an accepted stage is replayed on the MuJoCo arm
+(:func:`~anmrehab.rehab.replay.replay`) and its last posture starts the next stage's inverse
+kinematics. A refused stage does not stop the others.
+
+The stage's shoulder trajectory [default] is interpolated with the same weight as its target
+between the patient's shoulder (in the patient's trials) and the matched participant's (in
+their normal trials), so a patient's trunk lean is taken out at the first stage and none
+remains at the last. Stage timing [default] is interpolated the same way: the patient's mean
+repetition duration at the start, the healthy participant's at the goal.
+"""
+
+from __future__ import annotations
+
+import time
+
+from anmrehab.rehab.limits_type import Limits
+from anmrehab.rehab.plan_source import PlanSource
+from anmrehab.rehab.plan_types import PlanStage
+from anmrehab.rehab.progressive import ProgressiveResult
+from anmrehab.rehab.replay import replay
+from anmrehab.rehab.robot_stage import make_robot_stage
+
+__all__ = ["robot_stages"]
+
+
+def robot_stages(
+    source: PlanSource,
+    prog: ProgressiveResult,
+    limits: Limits,
+    *,
+    ik_tol: float,
+    sample_period: float,
+    replay_stages: bool,
+) -> tuple[list[PlanStage], float, float]:
+    """Every learned stage of ``prog`` as a :class:`PlanStage`: angles within the range,
+    retimed every ``sample_period`` s, checked, and replayed when accepted and
+    ``replay_stages``. Also the seconds spent on the robot's side and on the replays."""
+    dt0, dt1 = source.patient_movement.dt, source.healthy_normal.dt
+    stages = []
+    prev_q = None
+    robot_s = replay_s = 0.0
+    for st in prog.stages:
+        w = st.weight
+        shoulder = (1 - w) * source.patient_shoulder + w * source.healthy_shoulder
+        arm_pts = source.frame.to_arm(st.learned, shoulder)
+        dt = (1 - w) * dt0 + w * dt1
+        r0 = time.perf_counter()
+        rs = make_robot_stage(
+            arm_pts,
+            dt,
+            limits,
+            q0=prev_q,
+            tol=ik_tol,
+            sample_period=sample_period,
+        )
+        r1 = time.perf_counter()
+        rep = replay(rs.retimed) if rs.accepted and replay_stages else None
+        robot_s += r1 - r0
+        replay_s += time.perf_counter() - r1
+        if rs.accepted:
+            prev_q = rs.ik.angles[-1, :5]
+        target_arm = source.frame.to_arm(st.target, shoulder)
+        stages.append(PlanStage(st.name, w, dt, st, shoulder, rs, rep, target_arm))
+    return stages, robot_s, replay_s

@@ -27,6 +27,7 @@ __all__ = [
     "record_of",
     "spread",
     "summarise",
+    "transfer_standing",
     "transfer_wins",
 ]
 
@@ -152,6 +153,16 @@ def transfer_wins(frame: pd.DataFrame, n: int, total: int, pairs: str, lead: str
         f"{pairs}, at cycle {n} in {int(frame['wins_n'].sum())}, and against a run from "
         f"scratch of {total} cycles in {int(frame['wins_total'].sum())}."
     )
+
+
+def transfer_standing(frame: pd.DataFrame, against: str, pairs: str) -> list[str]:
+    """The baseline line of a transfer table: how often transfer ends lower than a run from
+    scratch as long as source and target together (``against`` says which, ``pairs`` what a
+    row is); nothing for an empty table."""
+    if frame.empty:
+        return []
+    won = int(frame["wins_total"].sum())
+    return [f"against {against}, transfer ends lower in {won} of {len(frame)} {pairs}."]
 
 
 def band(

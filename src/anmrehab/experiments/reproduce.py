@@ -9,12 +9,11 @@ calls.
 
 from __future__ import annotations
 
-from functools import partial
 from pathlib import Path
 
 from anmrehab.experiments import adaptive, cross_task, perpetual, transfer
 from anmrehab.experiments.framework.plan import RunPlan, seed_list
-from anmrehab.experiments.framework.run import Outcome, run_plan
+from anmrehab.experiments.framework.run import Outcome, reproduce_plan
 from anmrehab.experiments.framework.store import run_specs
 from anmrehab.experiments.scales import SCALES, WorldScale
 from anmrehab.experiments.world import N_POINTS
@@ -117,19 +116,10 @@ def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=
 
 
 def reproduce_world(
-    scale: str | WorldScale,
-    seeds: int,
-    out: str | Path,
-    executor,
-    progress=None,
-    *,
-    report: bool = False,
-    figures: bool = True,
-    force: bool = False,
+    scale: str | WorldScale, seeds: int, out: str | Path, executor, progress=None, **options
 ) -> Outcome:
-    """Plan, check the folder, run, tabulate (and with ``report`` write the report):
-    ``(plan, records, results, manifest)``, with ``.executed`` and ``.written`` besides."""
-    writer = partial(write_report, figures=figures) if report else None
-    return run_plan(
-        plan(scale, seeds, out), executor, results, progress=progress, report=writer, force=force
+    """The Artificial World plan run and tabulated; ``options`` (``report``, ``figures``,
+    ``force``) as :func:`~anmrehab.experiments.framework.run.reproduce_plan`."""
+    return reproduce_plan(
+        plan(scale, seeds, out), executor, results, write_report, progress=progress, **options
     )

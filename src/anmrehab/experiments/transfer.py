@@ -32,6 +32,7 @@ from anmrehab.experiments.common import (
     record_of,
     summarise,
     transfer_columns,
+    transfer_standing,
     transfer_wins,
 )
 from anmrehab.experiments.framework.spec import RunSpec, Stage
@@ -257,12 +258,8 @@ def _findings(summ: pd.DataFrame, ps: pd.DataFrame, n: int, total: int) -> list[
 
 
 def _standing(ps: pd.DataFrame, total: int) -> list[str]:
-    if ps.empty:
-        return []
-    return [
-        f"against a run from scratch with as many cycles in total ({total}), transfer ends "
-        f"lower in {int(ps['wins_total'].sum())} of {len(ps)} (target, seed) pairs."
-    ]
+    against = f"a run from scratch with as many cycles in total ({total})"
+    return transfer_standing(ps, against, "(target, seed) pairs")
 
 
 def _curves(records, scale: WorldScale, seeds, summ) -> CurveFigure:

@@ -206,8 +206,10 @@ def plan(
         )
     console.print(table)
     tm = plan.timings
+    html = any(str(w).endswith("plan.html") for w in written)
+    main_files = "plan.md, plan.html" if html else "plan.md"
     console.print(
-        f"wrote {len(written)} files to {folder} (plan.md, plan.html) in "
+        f"wrote {len(written)} files to {folder} ({main_files}) in "
         f"{time.perf_counter() - t0:.1f} s: "
         + ", ".join(f"{k.removesuffix('_s')} {v:.1f} s" for k, v in tm.items())
     )

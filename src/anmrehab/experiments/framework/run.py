@@ -15,6 +15,7 @@ import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 from anmrehab.anm.memory import memory_estimate
@@ -24,7 +25,7 @@ from anmrehab.experiments.framework.plan import RunPlan
 from anmrehab.experiments.framework.store import run_specs
 from anmrehab.resources import check_memory
 
-__all__ = ["Outcome", "check_plan_fits", "run_plan"]
+__all__ = ["Outcome", "check_plan_fits", "reproduce_plan", "run_plan"]
 
 
 def check_plan_fits(plan: RunPlan, executor) -> None:
@@ -126,3 +127,21 @@ def run_plan(
         written = report(plan.out, sections, manifest, finish=hook)
         manifest = finished[-1] if finished else hook()
     return Outcome(plan, records, sections, manifest, executed, written)
+
+
+def reproduce_plan(
+    plan: RunPlan,
+    executor,
+    results: Callable,
+    write_report: Callable,
+    *,
+    progress=None,
+    report: bool = False,
+    figures: bool = True,
+    force: bool = False,
+) -> Outcome:
+    """Check the folder, run, tabulate (and with ``report`` write the report through
+    ``write_report(out, sections, manifest, figures=…, finish=…)``): ``(plan, records, results,
+    manifest)``, with ``.executed`` and ``.written`` besides. The reproductions' entry point."""
+    writer = partial(write_report, figures=figures) if report else None
+    return run_plan(plan, executor, results, progress=progress, report=writer, force=force)

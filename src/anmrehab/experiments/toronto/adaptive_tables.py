@@ -7,7 +7,13 @@ from __future__ import annotations
 import pandas as pd
 
 from anmrehab.data.trsp import N_POINTS
-from anmrehab.experiments.common import TRANSFER_MEASURES, paper_frame, summarise, transfer_wins
+from anmrehab.experiments.common import (
+    TRANSFER_MEASURES,
+    paper_frame,
+    summarise,
+    transfer_standing,
+    transfer_wins,
+)
 from anmrehab.experiments.toronto.runs import keys_as_text, win_counts
 from anmrehab.experiments.verdicts import same_winner, verdict, within_spread
 from anmrehab.report.tables import Column, Table
@@ -232,20 +238,14 @@ def _member_notes(n: int) -> list[str]:
 def _member_findings(mm: pd.DataFrame, summ: pd.DataFrame, n: int) -> list[str]:
     if mm.empty:
         return []
-    out = [transfer_wins(mm, n, 2 * n, "(member, seed) pairs")]
     paper = pd.to_numeric(summ["paper_improvement_rate_1_pct"], errors="coerce").dropna()
-    out.append(
+    rates = (
         f"The median rate at cycle 1 is {mm['rate_1'].median():.1f} % for us and "
-        f"{paper.median():.1f} % in the paper; at cycle {n} ours is "
-        f"{mm['rate_n'].median():.1f} %."
+        f"{paper.median():.1f} % in the paper; at cycle {n} ours is {mm['rate_n'].median():.1f} %."
     )
-    return out
+    return [transfer_wins(mm, n, 2 * n, "(member, seed) pairs"), rates]
 
 
 def _member_standing(mm: pd.DataFrame, n: int) -> list[str]:
-    if mm.empty:
-        return []
-    return [
-        f"against {2 * n} cycles from scratch (as long as representative and member together), "
-        f"transfer ends lower in {int(mm['wins_total'].sum())} of {len(mm)} (member, seed) pairs."
-    ]
+    against = f"{2 * n} cycles from scratch (as long as representative and member together)"
+    return transfer_standing(mm, against, "(member, seed) pairs")

@@ -23,7 +23,7 @@ from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import DatasetError, OptionError
 from anmrehab.rehab.clustering import ClusterResult, cluster_movement
 from anmrehab.rehab.matching import MatchResult, match_patients
-from anmrehab.rehab.plan import BOUNDS_SCOPES, learner_bounds
+from anmrehab.rehab.plan_source import BOUNDS_SCOPES, learner_bounds
 
 __all__ = [
     "COMPENSATION",

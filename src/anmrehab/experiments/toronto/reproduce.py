@@ -11,12 +11,11 @@ in each Markdown file and report, ``SYNTHETIC DATA —`` in each figure's title,
 
 from __future__ import annotations
 
-from functools import partial
 from pathlib import Path
 
 from anmrehab.data.trsp import N_POINTS
 from anmrehab.experiments.framework.plan import RunPlan, seed_list
-from anmrehab.experiments.framework.run import Outcome, run_plan
+from anmrehab.experiments.framework.run import Outcome, reproduce_plan
 from anmrehab.experiments.framework.store import run_specs
 from anmrehab.experiments.toronto import adaptive, matching, progressive
 from anmrehab.experiments.toronto.data import TorontoData, banner
@@ -149,25 +148,10 @@ def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=
 
 
 def reproduce_toronto(
-    scale,
-    seeds: int,
-    out,
-    executor,
-    data: TorontoData,
-    progress=None,
-    *,
-    report: bool = False,
-    figures: bool = True,
-    force: bool = False,
+    scale, seeds: int, out, executor, data: TorontoData, progress=None, **options
 ) -> Outcome:
-    """Plan, check the folder, run, tabulate (and with ``report`` write the report):
-    ``(plan, records, results, manifest)``, with ``.executed`` and ``.written`` besides."""
-    writer = partial(write_report, figures=figures) if report else None
-    return run_plan(
-        plan(scale, seeds, out, data),
-        executor,
-        results,
-        progress=progress,
-        report=writer,
-        force=force,
+    """The Toronto plan on ``data`` run and tabulated; ``options`` (``report``, ``figures``,
+    ``force``) as :func:`~anmrehab.experiments.framework.run.reproduce_plan`."""
+    return reproduce_plan(
+        plan(scale, seeds, out, data), executor, results, write_report, progress=progress, **options
     )

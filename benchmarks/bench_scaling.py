@@ -7,6 +7,9 @@ cluster of machines). Prints the wall times and checks that every table (CSV) is
 byte-identical between the two.
 
     python benchmarks/bench_scaling.py --scale paper --seeds 10 --workers 2 --out /tmp/scaling
+
+``--local DIR`` reuses a finished ``--workers`` run of the same scale and seeds (its wall time is
+read from its ``manifest.json``) and runs only the Dask side.
 """
 
 from __future__ import annotations
@@ -75,11 +78,20 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, required=True, help="a folder for both runs (replaced)")
+    ap.add_argument("--local", type=Path, default=None, help="a finished --workers run to reuse")
     args = ap.parse_args()
     if args.out.exists():
         shutil.rmtree(args.out)
     args.out.mkdir(parents=True)
-    local = _reproduce(args, args.out / "workers", "--workers", str(args.workers))
+    if args.local is not None:
+        manifest = json.loads((args.local / "manifest.json").read_text())
+        seeds = manifest["settings"]["seeds"]
+        if manifest["settings"]["scale"]["name"] != args.scale or len(seeds) != args.seeds:
+            sys.exit(f"--local {args.local}: not --scale {args.scale} with {args.seeds} seeds")
+        shutil.copytree(args.local, args.out / "workers")
+        local = float(manifest["wall_time_s"])
+    else:
+        local = _reproduce(args, args.out / "workers", "--workers", str(args.workers))
     address, procs = _cluster(args.out, args.workers)
     try:
         dask = _reproduce(args, args.out / "dask", "--scheduler", address)

@@ -5,11 +5,13 @@ Measures in one run:
 1. neuron-steps per second of the numba cellular-automaton kernel against the NumPy reference,
    on the same random genomes and input (the ratio is the figure; target ≥ 20×);
 2. cycles per second on one core for the paper's configuration: 8 subnets × 32 neurons,
-   8 × 8 grids, the 50-point arm task (kinematics + exact DTW) (target ≥ 500), with and without
-   the spike cache;
+   8 × 8 grids, the 50-point arm task (kinematics + exact DTW) (target ≥ 1,500 with the
+   default parameters), with and without the spike cache: the best of ``--repeats`` runs
+   (on a shared machine the slower runs measure the neighbours, not the learner) and the
+   median beside it;
 3. where the time of a cycle goes (cProfile, grouped by stage).
 
-Usage: python benchmarks/bench_anm.py [--cycles 2000] [--json out.json]
+Usage: python benchmarks/bench_anm.py [--cycles 2000] [--repeats 5] [--json out.json]
 """
 
 from __future__ import annotations
@@ -79,14 +81,23 @@ def arm_task() -> ArmTask:
     return ArmTask(tr.points, tr.points, name=tr.name)
 
 
-def cycles_per_second(cycles: int, use_cache: bool = True) -> dict:
+def cycles_per_second(cycles: int, use_cache: bool = True, repeats: int = 5) -> dict:
     task = arm_task()
     ANM(task, ANMParams(), seed=0).run(40)  # compile everything
-    anm = ANM(task, ANMParams(), seed=1, use_cache=use_cache)
-    t0 = time.perf_counter()
-    anm.run(cycles)
-    wall = time.perf_counter() - t0
-    return {"cycles": cycles, "wall_s": wall, "cycles_per_s": cycles / wall}
+    walls = []
+    for _ in range(repeats):
+        anm = ANM(task, ANMParams(), seed=1, use_cache=use_cache)
+        t0 = time.perf_counter()
+        anm.run(cycles)
+        walls.append(time.perf_counter() - t0)
+    best, median = min(walls), float(np.median(walls))
+    return {
+        "cycles": cycles,
+        "repeats": repeats,
+        "wall_s": best,
+        "cycles_per_s": cycles / best,
+        "median_cycles_per_s": cycles / median,
+    }
 
 
 class _Timer:
@@ -143,6 +154,7 @@ def profile(cycles: int) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description="ANM speed benchmark")
     ap.add_argument("--cycles", type=int, default=2000)
+    ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     pinned = pin_one_core()
@@ -154,8 +166,10 @@ def main() -> None:
         "affinity": pinned,
     }
     res["kernel"] = kernel_vs_reference()
-    res["cached"] = cycles_per_second(args.cycles, use_cache=True)
-    res["uncached"] = cycles_per_second(max(200, args.cycles // 5), use_cache=False)
+    res["cached"] = cycles_per_second(args.cycles, use_cache=True, repeats=args.repeats)
+    res["uncached"] = cycles_per_second(
+        max(200, args.cycles // 5), use_cache=False, repeats=args.repeats
+    )
     res["profile"] = profile(min(args.cycles, 1000))
     k = res["kernel"]
     print(
@@ -164,8 +178,9 @@ def main() -> None:
     )
     c, u = res["cached"], res["uncached"]
     print(
-        f"cycles/s, one core, paper configuration (8 × 32, 8 × 8, 50-point arm task): "
-        f"{c['cycles_per_s']:.0f} with the spike cache, {u['cycles_per_s']:.0f} without "
+        f"cycles/s, one core, paper configuration (8 × 32, 8 × 8, 50-point arm task), best of "
+        f"{c['repeats']} (median): {c['cycles_per_s']:.0f} ({c['median_cycles_per_s']:.0f}) with "
+        f"the spike cache, {u['cycles_per_s']:.0f} ({u['median_cycles_per_s']:.0f}) without "
         f"({c['cycles_per_s'] / u['cycles_per_s']:.1f}×)"
     )
     print("where a cycle's time goes:")

@@ -63,21 +63,44 @@ def _simulate_one(
     refractory_site,
     refractory_neuron,
     out,
+    work,
+    flags,
+    pend_flag,
+    pend_list,
 ):
-    """Event-driven simulation of one neuron; writes 1 into ``out[t]`` for each firing."""
+    """Event-driven simulation of one neuron; writes 1 into ``out[t]`` for each firing.
+
+    ``work``, ``flags``, ``pend_flag`` and ``pend_list`` are scratch arrays from
+    :func:`_workspace`, reused from neuron to neuron (they are reset here), so that simulating
+    a neuron allocates nothing."""
     g = ctype.shape[0]
     ns = g * g
     n_points = input_lines.shape[0]
-    dmax = 1
-    for i in range(3):
-        if delays[i] > dmax:
-            dmax = delays[i]
-    n_slots = dmax + 1
+    n_slots = pend_flag.shape[0]
 
-    kind = np.empty(ns, np.int64)
-    ro = np.zeros(ns, np.bool_)
-    enz_site = np.empty(ns, np.int64)
-    enz_line = np.empty(ns, np.int64)
+    kind = work[0]
+    enz_site = work[1]
+    enz_line = work[2]
+    refractory_until = work[3]
+    energy = work[4]
+    charged = work[5]
+    incoming = work[6]
+    inc_list = work[7]
+    n_pend = work[8]
+    acts = work[9]
+    ro = flags[0]
+    is_charged = flags[1]
+    inc_flag = flags[2]
+    for i in range(ns):
+        refractory_until[i] = -1
+        energy[i] = 0
+        incoming[i] = 0
+        is_charged[i] = False
+        inc_flag[i] = False
+    for q in range(n_slots):
+        n_pend[q] = 0
+        for i in range(ns):
+            pend_flag[q, i] = False
     n_enz = 0
     for r in range(g):
         for c in range(g):
@@ -89,19 +112,8 @@ def _simulate_one(
                 enz_line[n_enz] = readin[r, c]
                 n_enz += 1
 
-    refractory_until = np.full(ns, -1, np.int64)
-    energy = np.zeros(ns, np.int64)
-    charged = np.empty(ns, np.int64)
-    is_charged = np.zeros(ns, np.bool_)
     n_charged = 0
-    incoming = np.zeros(ns, np.int64)
-    inc_list = np.empty(ns, np.int64)
-    inc_flag = np.zeros(ns, np.bool_)
     n_inc = 0
-    pend_flag = np.zeros((n_slots, ns), np.bool_)
-    pend_list = np.empty((n_slots, ns), np.int64)
-    n_pend = np.zeros(n_slots, np.int64)
-    acts = np.empty(3 * ns + 8, np.int64)
     last_fire = -(10**9)
     last_input_step = (n_points - 1) * delta_in
 
@@ -215,6 +227,23 @@ def _simulate_one(
 
 
 @njit(cache=True, nogil=True)
+def _workspace(g, delays):
+    """Scratch arrays for :func:`_simulate_one` on a ``g`` × ``g`` grid: ten int64 rows of
+    3·g² + 8 (lists and per-site values), three bool rows (per-site flags), and the pending
+    activations' flags and lists, one row per delay slot."""
+    ns = g * g
+    dmax = 1
+    for i in range(3):
+        if delays[i] > dmax:
+            dmax = delays[i]
+    work = np.empty((10, 3 * ns + 8), np.int64)
+    flags = np.zeros((3, ns), np.bool_)
+    pend_flag = np.zeros((dmax + 1, ns), np.bool_)
+    pend_list = np.empty((dmax + 1, ns), np.int64)
+    return work, flags, pend_flag, pend_list
+
+
+@njit(cache=True, nogil=True)
 def _simulate_neuron(
     ctype,
     map_h,
@@ -231,6 +260,10 @@ def _simulate_neuron(
     refractory_site,
     refractory_neuron,
     raster,
+    work,
+    flags,
+    pend_flag,
+    pend_list,
 ):
     """Simulate neuron ``n`` of subnet ``s`` into a cleared ``raster[s, n]``."""
     raster[s, n, :] = 0
@@ -249,6 +282,10 @@ def _simulate_neuron(
         refractory_site,
         refractory_neuron,
         raster[s, n],
+        work,
+        flags,
+        pend_flag,
+        pend_list,
     )
 
 
@@ -275,6 +312,7 @@ def simulate_population(
     Returns the number of neurons simulated.
     """
     n_sub, n_neu = which.shape
+    work, flags, pend_flag, pend_list = _workspace(ctype.shape[2], delays)
     count = 0
     for s in range(n_sub):
         for n in range(n_neu):
@@ -295,6 +333,10 @@ def simulate_population(
                     refractory_site,
                     refractory_neuron,
                     raster,
+                    work,
+                    flags,
+                    pend_flag,
+                    pend_list,
                 )
                 count += 1
     return count
@@ -323,6 +365,7 @@ def simulate_population_parallel(
         s = i // n_neu
         n = i - s * n_neu
         if which[s, n]:
+            work, flags, pend_flag, pend_list = _workspace(ctype.shape[2], delays)
             _simulate_neuron(
                 ctype,
                 map_h,
@@ -339,5 +382,9 @@ def simulate_population_parallel(
                 refractory_site,
                 refractory_neuron,
                 raster,
+                work,
+                flags,
+                pend_flag,
+                pend_list,
             )
     return int(which.sum())

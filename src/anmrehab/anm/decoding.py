@@ -46,6 +46,7 @@ __all__ = [
     "decode_reference",
     "decode_subnet",
     "interpolation_matrix",
+    "same_output",
     "spike_times",
     "spline_matrix",
 ]
@@ -211,6 +212,46 @@ def _nearest_knot_nb(num, den, k):
 
 
 @njit(cache=True, nogil=True)
+def _decode_packed(raster, mask, consts, per_group, flags, weights, out):
+    """:func:`_decode_kernel` with its constants packed into three arrays (one numba call
+    with seven arguments is measurably cheaper than one with seventeen, and the decoder is
+    called for every candidate): ``consts`` = (delta_max, scale, gain, offset), ``per_group``
+    rows = (coef_a, coef_b, rest, v_lo, v_hi), ``flags`` = (silent_rest, mode, clip)."""
+    _decode_kernel(
+        raster,
+        mask,
+        out.shape[0],
+        consts[0],
+        consts[1],
+        consts[2],
+        consts[3],
+        per_group[0],
+        per_group[1],
+        flags[0] != 0,
+        per_group[2],
+        flags[1],
+        weights,
+        flags[2] != 0,
+        per_group[3],
+        per_group[4],
+        out,
+    )
+
+
+@njit(cache=True, nogil=True)
+def same_output(a, b) -> bool:
+    """Whether two (G, n_out) output arrays are equal element by element (as
+    ``numpy.array_equal``: NaN equals nothing), without NumPy's per-call overhead."""
+    if a.shape != b.shape:
+        return False
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            if a[i, j] != b[i, j]:
+                return False
+    return True
+
+
+@njit(cache=True, nogil=True)
 def _decode_kernel(
     raster,
     mask,
@@ -240,17 +281,24 @@ def _decode_kernel(
     sums = np.empty(k)
     counts = np.empty(k)
     controls = np.empty(k)
+    merged = np.empty(n_steps, np.int64)
     for g in range(n_groups):
         a = coef_a[g]
         b = coef_b[g]
         n_spk = 0
         prev = -1
         m = 0
+        # the group's enabled neurons' spikes, merged: how many fire at each step
+        merged[:] = 0
+        for n in range(g * per, (g + 1) * per):
+            if mask[n]:
+                row = raster[n]
+                for t in range(n_steps):
+                    merged[t] += row[t]
         for t in range(n_steps):
-            cnt = 0
-            for n in range(g * per, (g + 1) * per):
-                if mask[n]:
-                    cnt += raster[n, t]
+            cnt = merged[t]
+            if cnt == 0:
+                continue
             for _ in range(cnt):
                 if n_spk > 0:
                     x = (t - prev) / delta_max
@@ -349,29 +397,18 @@ class Decoder:
         self.mode = DECODINGS[params.decode]
         self.weights = np.ascontiguousarray(_weights(params, self.n_out))
         self.clip = params.control_interp == "smooth"
+        self._consts = np.array(
+            [self.delta_max, sigmoid.scale, sigmoid.gain, sigmoid.offset], dtype=np.float64
+        )
+        self._per_group = np.ascontiguousarray(
+            np.stack([self.coef_a, self.coef_b, self.rest, self.v_lo, self.v_hi])
+        )
+        self._flags = np.array([int(self.silent_rest), self.mode, int(self.clip)], np.int64)
 
     def __call__(self, raster: np.ndarray, mask: np.ndarray, out: np.ndarray | None = None):
         if out is None:
             out = np.empty((self.n_groups, self.n_out))
-        _decode_kernel(
-            raster,
-            mask,
-            self.n_groups,
-            self.delta_max,
-            self.sigmoid.scale,
-            self.sigmoid.gain,
-            self.sigmoid.offset,
-            self.coef_a,
-            self.coef_b,
-            self.silent_rest,
-            self.rest,
-            self.mode,
-            self.weights,
-            self.clip,
-            self.v_lo,
-            self.v_hi,
-            out,
-        )
+        _decode_packed(raster, mask, self._consts, self._per_group, self._flags, self.weights, out)
         return out
 
 

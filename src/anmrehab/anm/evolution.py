@@ -32,6 +32,7 @@ from anmrehab.anm.cytoskeleton import (
     simulate_population,
     simulate_population_parallel,
 )
+from anmrehab.anm.decoding import same_output
 from anmrehab.anm.encoding import Decoder, encode_input
 from anmrehab.anm.genome import random_genome
 from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_population
@@ -66,6 +67,7 @@ class ANM:
         self.parallel = parallel
         self.use_cache = use_cache
         self._sim = simulate_population_parallel if parallel else simulate_population
+        self._rules = rule_args(self.params)
         if state is not None:
             self.state = state
             self.task = None
@@ -158,9 +160,7 @@ class ANM:
     # ------------------------------------------------------------------ simulation
     def _simulate(self, which: np.ndarray) -> int:
         st = self.state
-        return self._sim(
-            *st.genome.arrays(), which, st.input_lines, *rule_args(self.params), st.raster
-        )
+        return self._sim(*st.genome.arrays(), which, st.input_lines, *self._rules, st.raster)
 
     def _simulate_elite(self) -> None:
         st = self.state
@@ -191,7 +191,7 @@ class ANM:
         fits = []
         for raster, mask in pairs:
             seqs = self._decoder(raster, mask)
-            if known and np.array_equal(seqs, elite):
+            if known and same_output(seqs, elite):
                 fits.append(st.elite_fitness)
             else:
                 fits.append(float(self.task.fitness(seqs)))

@@ -55,69 +55,70 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             k += 1
         ctype[r, c] = k
     elif cls == 2:  # readin: move or rebind one enzyme
+        ct, ri = ctype.reshape(ns), readin.reshape(ns)  # flat views of the grid
         n_enz = 0
         for s in range(ns):
-            if readin[s // g, s % g] >= 0:
+            if ri[s] >= 0:
                 n_enz += 1
         if n_enz == 0:
             return
         e = _pick(u1, n_enz)
         src = -1
         for s in range(ns):
-            if readin[s // g, s % g] >= 0:
+            if ri[s] >= 0:
                 if e == 0:
                     src = s
                     break
                 e -= 1
-        sr, sc = src // g, src % g
         if u2 < 0.5:  # move to another non-empty site without a readin enzyme
             n_c = 0
             for s in range(ns):
-                if ctype[s // g, s % g] != 0 and readin[s // g, s % g] < 0:
+                if ct[s] != 0 and ri[s] < 0:
                     n_c += 1
             if n_c == 0:
                 return
             k = _pick(u3, n_c)
             for s in range(ns):
-                if ctype[s // g, s % g] != 0 and readin[s // g, s % g] < 0:
+                if ct[s] != 0 and ri[s] < 0:
                     if k == 0:
-                        readin[s // g, s % g] = readin[sr, sc]
-                        readin[sr, sc] = -1
+                        ri[s] = ri[src]
+                        ri[src] = -1
                         break
                     k -= 1
         elif n_lines > 1:  # rebind to another input line
-            cur = readin[sr, sc]
+            cur = ri[src]
             nl = _pick(u3, n_lines - 1)
             if nl >= cur:
                 nl += 1
-            readin[sr, sc] = nl
+            ri[src] = nl
     else:  # readout: move one enzyme
+        ct, ro = ctype.reshape(ns), readout.reshape(ns)  # flat views of the grid
         n_enz = 0
         for s in range(ns):
-            if readout[s // g, s % g]:
+            if ro[s]:
                 n_enz += 1
         if n_enz == 0:
             return
         e = _pick(u1, n_enz)
         src = -1
         for s in range(ns):
-            if readout[s // g, s % g]:
+            if ro[s]:
                 if e == 0:
                     src = s
                     break
                 e -= 1
         n_c = 0
         for s in range(ns):
-            if ctype[s // g, s % g] != 0 and not readout[s // g, s % g]:
+            if ct[s] != 0 and not ro[s]:
                 n_c += 1
         if n_c == 0:
             return
         k = _pick(u2, n_c)
         for s in range(ns):
-            if ctype[s // g, s % g] != 0 and not readout[s // g, s % g]:
+            if ct[s] != 0 and not ro[s]:
                 if k == 0:
-                    readout[s // g, s % g] = True
-                    readout[src // g, src % g] = False
+                    ro[s] = True
+                    ro[src] = False
                     break
                 k -= 1
 

@@ -31,9 +31,27 @@ from anmrehab.rehab.progressive import (
 )
 from anmrehab.tasks import CartesianTask
 
-__all__ = ["WARM_STARTS", "anm_stages", "check_learner", "learner_stages", "plan_learners"]
+__all__ = [
+    "WARM_STARTS",
+    "anm_stages",
+    "check_learner",
+    "learner_stages",
+    "plan_learners",
+    "warm_start_task",
+]
 
 WARM_STARTS = ("healthy", "none")
+
+
+def warm_start_task(source: PlanSource, bounds: np.ndarray) -> CartesianTask:
+    """The warm start's task: the matched healthy participant's compensatory movement to
+    their normal one, with the plan's bounds."""
+    return CartesianTask(
+        source.healthy_compensatory.points,
+        source.healthy_normal.points,
+        bounds,
+        name=f"warm start {source.healthy}",
+    )
 
 
 def plan_learners() -> list[str]:
@@ -74,12 +92,7 @@ def learner_stages(
     prev: History | None = None
     warm_info = None
     if warm:
-        task = CartesianTask(
-            source.healthy_compensatory.points,
-            source.healthy_normal.points,
-            bounds,
-            name=f"warm start {source.healthy}",
-        )
+        task = warm_start_task(source, bounds)
         prev = learner.run(task, budget, rng)
         warm_info = {
             "healthy": source.healthy,
@@ -141,12 +154,7 @@ def anm_stages(
     matched participant's task when ``warm``; ``cycles`` in total, or else until ``stop``."""
     anm, warm_info = None, None
     if warm:
-        task = CartesianTask(
-            source.healthy_compensatory.points,
-            source.healthy_normal.points,
-            bounds,
-            name=f"warm start {source.healthy}",
-        )
+        task = warm_start_task(source, bounds)
         anm = ANM(task, params, rng=rng)
         w0 = time.perf_counter()
         anm.run(int(warm_cycles), callback)

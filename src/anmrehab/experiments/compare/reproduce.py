@@ -102,7 +102,7 @@ def header_lines(manifest: dict) -> list[str]:
         f"- Command: `anmrehab compare --suite {st.get('suite', '?')} --scale "
         f"{sc.get('name', '?')} --seeds {len(seeds)} --out DIR`; executor: "
         f"{inv.get('executor', '?')}.",
-        f"- Budgets in fitness evaluations, {per} per ANM cycle: "
+        f"- Budgets in fitness evaluations, at most {per} per ANM cycle: "
         + (
             f"world runs {sc.get('world_cycles', 0) * per:,}; transfer source "
             f"{sc.get('source_cycles', 0) * per:,} and target "
@@ -136,7 +136,9 @@ READING = [
     "metres, so it grows with the number of points. Beside a raw DTW: its ratio to the "
     "target's best-constant DTW (× b.c.; below 1 beats a flat line) and the DTW per point in "
     "cm (cm/pt: the DTW divided by the trajectory's points).",
-    "Budgets are fitness evaluations: every learner gets the same number (8 per ANM cycle).",
+    "Budgets are fitness evaluations: every learner gets the same number. An ANM cycle "
+    "scores at most 8 candidates, and none whose output repeats its elite's (skip_repeats), "
+    "so it may stop a few evaluations short of its budget; its best then holds.",
 ]
 
 

@@ -30,7 +30,7 @@ def results(p: RunPlan, records: dict) -> list[ExperimentResult]:
                 title="Final DTW at equal evaluations",
                 description=(
                     f"Every learner on {what}, from scratch, with "
-                    f"{int(wf['budget'].max()):,} fitness evaluations ({b} per ANM cycle); "
+                    f"{int(wf['budget'].max()):,} fitness evaluations (at most {b} per ANM cycle); "
                     f"{plural(len(p.seeds), 'seed')}."
                 ),
                 tables=world_tabs,

@@ -87,3 +87,17 @@ def test_the_committed_index_is_up_to_date():
     assert page == index_page(RESULTS), "run: python scripts/write_results_index.py"
     for href in re.findall(r"href='([^']+)'", page):
         assert (RESULTS / href.split("#")[0]).is_file(), href
+
+
+def test_missing_plotly_bundles_are_written_beside_plan_pages(tmp_path):
+    from anmrehab.report.plan_html import PLOTLY_FILE, plotly_bundle, write_missing_bundles
+
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "plan.html").write_text("<html></html>")
+    (tmp_path / "b").mkdir()
+    (tmp_path / "b" / "plan.html").write_text("<html></html>")
+    (tmp_path / "b" / PLOTLY_FILE).write_text("kept")
+    assert write_missing_bundles(tmp_path) == [tmp_path / "a" / PLOTLY_FILE]
+    assert (tmp_path / "a" / PLOTLY_FILE).read_text() == plotly_bundle()
+    assert (tmp_path / "b" / PLOTLY_FILE).read_text() == "kept"
+    assert write_missing_bundles(tmp_path) == []

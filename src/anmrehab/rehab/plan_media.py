@@ -32,7 +32,7 @@ from anmrehab.report.plan_figures import (
     stage_colour,
     write_gif,
 )
-from anmrehab.report.plan_html import PLOTLY_FILE, StageCard, plan_page, plotly_bundle
+from anmrehab.report.plan_html import StageCard, plan_page, write_bundle
 from anmrehab.report.trsp_figures import dendrogram_figure, match_heatmap
 
 __all__ = ["MAX_FRAMES", "write_media"]
@@ -280,7 +280,7 @@ def write_media(
         written.append(strip)
     timings["render_s"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    written.append(atomic_write_text(out / PLOTLY_FILE, plotly_bundle()))
+    written.append(write_bundle(out))
     names = [p.name for p in written] + (files or []) + ["plan.html"]
     page = _page(plan, rows, banner, command, gifs, joints_png, heat, dend, strip, names, note)
     written.append(atomic_write_text(out / "plan.html", page))

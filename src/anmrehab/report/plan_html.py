@@ -10,10 +10,20 @@ from __future__ import annotations
 
 import html
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from plotly.offline import get_plotlyjs
 
-__all__ = ["PLOTLY_FILE", "StageCard", "plan_page", "plotly_bundle"]
+from anmrehab.atomic import atomic_write_text
+
+__all__ = [
+    "PLOTLY_FILE",
+    "StageCard",
+    "plan_page",
+    "plotly_bundle",
+    "write_bundle",
+    "write_missing_bundles",
+]
 
 #: The Plotly bundle's file name, beside plan.html.
 PLOTLY_FILE = "plotly.min.js"
@@ -59,6 +69,21 @@ class StageCard:
 def plotly_bundle() -> str:
     """The plotly.js bundle that ships inside the ``plotly`` package (no download)."""
     return get_plotlyjs()
+
+
+def write_bundle(folder) -> Path:
+    """Write the bundle beside a plan page, as ``folder/plotly.min.js``."""
+    return atomic_write_text(Path(folder) / PLOTLY_FILE, plotly_bundle())
+
+
+def write_missing_bundles(root) -> list[Path]:
+    """Write the bundle beside every ``plan.html`` under ``root`` that lacks it. The committed
+    plans leave it out (4.8 MB, the same in every plan, and inside the installed package)."""
+    return [
+        write_bundle(page.parent)
+        for page in sorted(Path(root).rglob("plan.html"))
+        if not (page.parent / PLOTLY_FILE).is_file()
+    ]
 
 
 def _e(text) -> str:

@@ -5,6 +5,7 @@ import re
 from pathlib import Path
 
 from anmrehab.report.index import find_entries, index_page, write_index
+from anmrehab.report.plan_html import PLOTLY_FILE, plotly_bundle, write_missing_bundles
 
 RESULTS = Path(__file__).parents[2] / "results"
 
@@ -90,8 +91,6 @@ def test_the_committed_index_is_up_to_date():
 
 
 def test_missing_plotly_bundles_are_written_beside_plan_pages(tmp_path):
-    from anmrehab.report.plan_html import PLOTLY_FILE, plotly_bundle, write_missing_bundles
-
     (tmp_path / "a").mkdir()
     (tmp_path / "a" / "plan.html").write_text("<html></html>")
     (tmp_path / "b").mkdir()

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from anmrehab.anm import EQ1, EQ2, ANMParams
+from anmrehab.anm.decoder import Decoder
 from anmrehab.anm.decoding import (
-    Decoder,
     decode_reference,
     interpolation_matrix,
     spline_matrix,

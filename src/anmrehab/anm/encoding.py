@@ -1,5 +1,5 @@
 """Input encoding (docs/model.md §4); the output decoding (§5; the paper's Eq. 1 and Eq. 2)
-lives in :mod:`anmrehab.anm.decoding`.
+lives in :mod:`anmrehab.anm.decoding` (the reference) and :mod:`anmrehab.anm.decoder` (numba).
 
 **Streaming input.** Each axis of the input trajectory is normalised to [0, 1] with fixed
 bounds and quantised into ``levels`` levels, which gives ``3 · levels`` input lines
@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from anmrehab.anm.decoding import Decoder, decode_reference, decode_subnet, spike_times
+from anmrehab.anm.decoder import Decoder, decode_subnet
+from anmrehab.anm.decoding import decode_reference, spike_times
 from anmrehab.errors import ShapeError
 
 __all__ = ["Decoder", "decode_reference", "decode_subnet", "encode_input", "spike_times"]

@@ -32,7 +32,7 @@ from anmrehab.anm.cytoskeleton import (
     simulate_population,
     simulate_population_parallel,
 )
-from anmrehab.anm.decoding import same_output
+from anmrehab.anm.decoder import same_output
 from anmrehab.anm.encoding import Decoder, encode_input
 from anmrehab.anm.genome import random_genome
 from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_population

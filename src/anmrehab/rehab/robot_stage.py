@@ -318,8 +318,9 @@ def make_robot_stage(
         last = _retimed_stage(rom_ik, free, limits, dt, 0.0, sample_period, n)
     # 4. the spline still overshoots: the shape-preserving path through the same waypoints
     if any(v.kind == "range_of_motion" for v in last.violations) and last.margin_deg is not None:
-        ik = solve_ik(pts, tol=tol, q0=q0, limits_deg=_narrowed(limits, last.margin_deg))
-        pchip = _retimed_stage(ik, free, limits, dt, last.margin_deg, sample_period, n, "pchip")
+        pchip = _retimed_stage(
+            last.ik, free, limits, dt, last.margin_deg, sample_period, n, "pchip"
+        )
         if pchip.retimed is not None:
             return pchip
     return last

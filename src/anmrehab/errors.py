@@ -50,6 +50,10 @@ class MissingExtraError(AnmRehabError, ImportError):
     """An optional dependency is not installed; the message names the extra to install."""
 
 
+class FigureError(AnmRehabError):
+    """A figure could not be drawn; the message names the figure and the cause."""
+
+
 class ClusterError(AnmRehabError):
     """A cluster (Dask scheduler or workers) failed or is not what was asked for.
 

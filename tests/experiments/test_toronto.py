@@ -1,6 +1,7 @@
 """`anmrehab reproduce toronto` at smoke scale; Toronto run specs, records and paper values."""
 
 import json
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -81,6 +82,13 @@ def test_smoke_writes_every_table_labelled_synthetic(tiny, tmp_path, capsys):
     # the same command again resumes (nothing to run); other settings are refused
     code, stdout, _ = run(args, capsys)
     assert code == 0 and "0 run now" in stdout
+    # resumed on two workers, which draw the figures: the same PNG bytes as drawn in-process
+    shutil.copytree(out, tmp_path / "t2")
+    workers = [*args[:7], "2", *args[8:-1], str(tmp_path / "t2")]
+    code, stdout, err = run(workers, capsys)
+    assert code == 0 and "0 run now" in stdout and "processes (2 workers)" in stdout, err
+    for name in pngs:
+        assert (tmp_path / "t2" / name).read_bytes() == (out / name).read_bytes(), name
     code, _, err = run([*args[:5], "2", *args[6:]], capsys)
     last = err.strip().splitlines()[-1]  # after the SYNTHETIC DATA line
     assert code == 2 and last.startswith("anmrehab: error:") and "other settings" in last

@@ -6,7 +6,7 @@ import pytest
 from anmrehab.data.trsp import load_dataset
 from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import DatasetError, OptionError
-from anmrehab.rehab import (
+from anmrehab.rehab.clustering import (
     cluster_healthy,
     cluster_movement,
     cluster_trajectories,

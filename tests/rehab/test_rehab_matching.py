@@ -6,7 +6,7 @@ import pytest
 from anmrehab.data.trsp import load_dataset
 from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import DatasetError
-from anmrehab.rehab import match_patients, nan_euclidean, plot_heatmap
+from anmrehab.rehab.matching import match_patients, nan_euclidean, plot_heatmap
 
 
 @pytest.fixture(scope="module")

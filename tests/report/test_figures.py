@@ -1,12 +1,17 @@
-"""Every figure kind draws a readable PNG; the HTML report links every figure."""
+"""Every figure kind draws a readable PNG; figures drawn in worker processes are the same
+bytes as drawn here; a figure that fails is one named error; the HTML report links every
+figure."""
 
+from functools import partial
 from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from anmrehab.report.document import Report, render_markdown, write_report
+from anmrehab.errors import FigureError
+from anmrehab.parallel import ProcessExecutor, SerialExecutor
+from anmrehab.report.document import Report, css_size, render_markdown, write_report
 from anmrehab.report.figures import (
     Band,
     BarFigure,
@@ -14,10 +19,13 @@ from anmrehab.report.figures import (
     CurveFigure,
     Grid,
     HeatmapFigure,
+    ImageFigure,
     Panel,
     ScatterFigure,
     ScatterSeries,
     draw,
+    draw_all,
+    png,
 )
 from anmrehab.report.page import report_page
 from anmrehab.report.tables import Column, Table
@@ -56,6 +64,37 @@ def test_draw_png(tmp_path, spec):
     path = draw(spec, tmp_path / f"{spec.id}.png")
     data = path.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+
+
+def _image(text: str, title: str) -> bytes:
+    """An ImageFigure's renderer: any module-level function of the title, returning PNG bytes."""
+    return png(ScatterFigure("i", f"{text}: {title}", SCAT.series, "x", "y"))
+
+
+IMAGE = ImageFigure("i", "image", partial(_image, "drawn by a function"))
+#: A figure matplotlib refuses: a band's x and y differ in length.
+BROKEN = CurveFigure(
+    "broken", "broken", [Panel("p", [Band("b", X, X[:3], X[:3], X[:3])])], table="table9"
+)
+
+
+def test_figures_drawn_in_workers_are_the_same_bytes():
+    specs = [CURVE, BARS, HEAT, SCAT, IMAGE]
+    here = [png(s) for s in specs]
+    with ProcessExecutor(2) as pool:
+        assert draw_all(specs, pool) == here
+    assert draw_all(specs, SerialExecutor()) == here == draw_all(specs)
+    assert css_size(here[0]) is not None
+
+
+@pytest.mark.parametrize("pool", [None, "processes"])
+def test_a_figure_that_fails_is_one_named_error(pool):
+    ex = ProcessExecutor(2) if pool else SerialExecutor()
+    with ex, pytest.raises(FigureError) as err:
+        draw_all([SCAT, BROKEN, BARS], ex)
+    msg = str(err.value)
+    assert msg.startswith("figure broken (beside table9) could not be drawn: ValueError: ")
+    assert "\n" not in msg
 
 
 def test_draw_rejects_unknown():

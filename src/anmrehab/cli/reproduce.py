@@ -1,5 +1,6 @@
 """``anmrehab reproduce world|toronto``: the paper's tables with seeds and a report (options;
-the bodies are in :mod:`anmrehab.cli.run.reproduce`)."""
+the bodies are in :mod:`anmrehab.cli.run.reproduce_world` and
+:mod:`anmrehab.cli.run.reproduce_toronto`)."""
 
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ def reproduce_group() -> None:
     """Reproduce the paper's tables with many seeds, in parallel, resumably."""
 
 
-@command("world", run="anmrehab.cli.run.reproduce:world", group=reproduce_group)
+@command("world", run="anmrehab.cli.run.reproduce_world:world", group=reproduce_group)
 @click.option(
     "--scale",
     default="quick",
@@ -41,7 +42,7 @@ def reproduce_world_command():
     """
 
 
-@command("toronto", run="anmrehab.cli.run.reproduce:toronto", group=reproduce_group)
+@command("toronto", run="anmrehab.cli.run.reproduce_toronto:toronto", group=reproduce_group)
 @click.option(
     "--scale",
     default="quick",

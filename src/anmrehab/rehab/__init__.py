@@ -1,29 +1,10 @@
-"""Rehabilitation analyses of the Toronto data: clustering healthy participants (Fig. 12) and
-matching patients to healthy compensatory movements (Table 20, Fig. 13). See docs/trsp.md."""
+"""Rehabilitation analyses of the Toronto data: clustering healthy participants (Fig. 12,
+:mod:`.clustering`), matching patients to healthy compensatory movements (Table 20, Fig. 13,
+:mod:`.matching`), progressive stages (:mod:`.progressive`) and the arm frame and inverse
+kinematics (:mod:`.arm_ik`). See docs/trsp.md.
 
-from anmrehab.rehab.clustering import (
-    ClusterResult,
-    cluster_healthy,
-    cluster_movement,
-    cluster_trajectories,
-    distance_matrix,
-    plot_dendrogram,
-    silhouette,
-    trajectory_distance,
-)
-from anmrehab.rehab.matching import MatchResult, match_patients, nan_euclidean, plot_heatmap
-
-__all__ = [
-    "ClusterResult",
-    "MatchResult",
-    "cluster_healthy",
-    "cluster_movement",
-    "cluster_trajectories",
-    "distance_matrix",
-    "match_patients",
-    "nan_euclidean",
-    "plot_dendrogram",
-    "plot_heatmap",
-    "silhouette",
-    "trajectory_distance",
-]
+The package imports none of its modules: a learning run's worker needs only
+:mod:`.progressive`, and clustering and matching bring SciPy's signal, cluster and spatial
+modules and matplotlib with them (``benchmarks/bench_reproduce.py``). Import what you use from
+its module, e.g. ``from anmrehab.rehab.clustering import cluster_movement``.
+"""

@@ -18,6 +18,7 @@ pages from the manifest it returns.
 from __future__ import annotations
 
 import copy
+import io
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -25,8 +26,8 @@ from pathlib import Path
 
 from PIL import Image
 
-from anmrehab.atomic import atomic_write_json, atomic_write_text
-from anmrehab.report.figures import draw
+from anmrehab.atomic import atomic_write_bytes, atomic_write_json, atomic_write_text
+from anmrehab.report.figures import draw_all
 from anmrehab.report.page import ReportPage, report_page
 from anmrehab.report.tables import write_table
 from anmrehab.report.templating import markdown_table, render
@@ -178,11 +179,11 @@ def _sections(sections, prefix: str | None, figures: bool) -> list:
     return out
 
 
-def css_size(png: Path) -> tuple[int, int] | None:
-    """The size a PNG shows at on a page, in CSS px (96 an inch, from the dots per inch the
-    PNG records; 96 if it records none)."""
+def css_size(png: Path | bytes) -> tuple[int, int] | None:
+    """The size a PNG (a file, or its bytes) shows at on a page, in CSS px (96 an inch, from
+    the dots per inch the PNG records; 96 if it records none)."""
     try:
-        with Image.open(png) as im:
+        with Image.open(io.BytesIO(png) if isinstance(png, bytes) else png) as im:
             dpi = float(im.info.get("dpi", (96, 96))[0]) or 96.0
             w, h = im.size
     except OSError:
@@ -262,23 +263,27 @@ def write_report(
     *,
     figures: bool = True,
     finish: Callable[[], dict] | None = None,
+    pool=None,
 ) -> list[Path]:
     """Write every table, figure (unless ``figures`` is False: then the report leaves them
     out too), ``<stem>.md``, ``<stem>.html`` and ``<stem>_verdict.json`` to ``out``; return the
     files written. ``finish()``, if given, is called before the pages are written and returns
-    the manifest they describe (so that its wall time includes the figures)."""
+    the manifest they describe (so that its wall time includes the figures). ``pool``: the
+    executor whose workers draw the figures (:func:`~anmrehab.report.figures.draw_all`; None:
+    drawn here)."""
     out = Path(out)
     flag = report.banner(manifest) if report.banner is not None else None
     sections = _sections(sections, report.flag_prefix if flag else None, figures)
+    specs = [f for sec in sections for f in sec.figures]
+    pngs = dict(zip((f.id for f in specs), draw_all(specs, pool), strict=True))
     written: list[Path] = []
     sizes = {}
     for sec in sections:
         for t in sec.tables:
             written += write_table(t, out, banner=flag)
         for f in sec.figures:
-            path = draw(f, out / f"{f.id}.png")
-            written.append(path)
-            sizes[f.id] = css_size(path)
+            written.append(atomic_write_bytes(out / f"{f.id}.png", pngs[f.id]))
+            sizes[f.id] = css_size(pngs[f.id])
     if finish is not None:
         manifest = finish()
     title = (report.flag_prefix if flag else "") + report.title

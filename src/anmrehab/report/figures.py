@@ -8,7 +8,11 @@
 - :class:`ScatterFigure`: labelled points, e.g. first-cycle DTW against target distance.
 - :class:`ImageFigure`: a figure another function draws (e.g. the dendrogram of Fig. 12).
 
-Every figure is written as one PNG at :data:`DPI` dots per inch, atomically, by :func:`draw`.
+Every figure is one PNG at :data:`DPI` dots per inch: :func:`png` gives its bytes, :func:`draw`
+writes it atomically, and :func:`draw_all` draws many, in the worker processes of an executor
+when it has them (:mod:`anmrehab.parallel`): a report's figures are then drawn side by side
+instead of one after the other, with the same bytes (each worker draws with the same
+matplotlib, Agg back-end and settings; ``tests/report/test_figures.py`` compares them).
 A figure is at most :data:`MAX_WIDTH_IN` inches wide and its smallest text is 8 pt, so that a
 page showing it at its own size (96 CSS px an inch) fits it into 1280 px with legible labels.
 ``table`` names the table a figure belongs beside. ``y_factor`` scales every value drawn
@@ -18,13 +22,15 @@ page showing it at its own size (96 CSS px an inch) fits it into 1280 px with le
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from anmrehab.report.plots import _plt, save_figure
+from anmrehab.atomic import atomic_write_bytes
+from anmrehab.errors import FigureError
+from anmrehab.report.plots import _plt, figure_png
 
 __all__ = [
     "DPI",
@@ -39,7 +45,10 @@ __all__ = [
     "Panel",
     "ScatterFigure",
     "ScatterSeries",
+    "cost",
     "draw",
+    "draw_all",
+    "png",
 ]
 
 #: Resolution of every figure, and the widest a figure may be (inches).
@@ -168,11 +177,12 @@ class ScatterFigure:
 
 @dataclass
 class ImageFigure:
-    """A figure drawn by ``render(path, title)``, which writes the PNG and returns its path."""
+    """A figure drawn by ``render(title)``, which returns the PNG's bytes (a module-level
+    function or a ``functools.partial`` of one, so that a worker process can draw it)."""
 
     id: str
     title: str
-    render: Callable[[Path, str], Path]
+    render: Callable[[str], bytes]
     caption: str = ""
     table: str | None = None
 
@@ -370,19 +380,83 @@ def _scatter(spec: ScatterFigure, plt):
     return fig
 
 
-def draw(spec, path: str | Path) -> Path:
-    """Draw a figure spec to a PNG at ``path`` (atomically, :data:`DPI`); return the path."""
+_KINDS = {
+    CurveFigure: _curves,
+    BarFigure: _bars,
+    HeatmapFigure: _heatmaps,
+    ScatterFigure: _scatter,
+}
+
+
+def png(spec) -> bytes:
+    """The PNG of a figure spec (:data:`DPI`, cropped to what it draws)."""
     if isinstance(spec, ImageFigure):
-        return spec.render(Path(path), spec.title)
-    plt = _plt()
-    kinds = {
-        CurveFigure: _curves,
-        BarFigure: _bars,
-        HeatmapFigure: _heatmaps,
-        ScatterFigure: _scatter,
-    }
+        return spec.render(spec.title)
     try:
-        make = kinds[type(spec)]
+        make = _KINDS[type(spec)]
     except KeyError:
         raise TypeError(f"no renderer for {type(spec).__name__}") from None
-    return save_figure(make(spec, plt), path, dpi=DPI)
+    return figure_png(make(spec, _plt()), dpi=DPI)
+
+
+def draw(spec, path: str | Path) -> Path:
+    """Draw a figure spec to a PNG at ``path`` (atomically, :data:`DPI`); return the path."""
+    return atomic_write_bytes(path, png(spec))
+
+
+def cost(spec) -> float:
+    """Roughly how long ``spec`` takes to draw, in units of one plain axes (measured: a curve
+    panel about 1, a heat-map grid with its colour bar 2, a bar chart 2.5); :func:`draw_all`
+    hands out the costliest first."""
+    if isinstance(spec, CurveFigure):
+        return 1.0 + len(spec.panels)
+    if isinstance(spec, HeatmapFigure):
+        return 2.0 * len(spec.grids)
+    if isinstance(spec, BarFigure):
+        return 2.5
+    return 2.0
+
+
+def _failed(spec, exc: BaseException) -> str:
+    where = f" (beside {spec.table})" if getattr(spec, "table", None) else ""
+    return (
+        f"figure {getattr(spec, 'id', '?')}{where} could not be drawn: {type(exc).__name__}: {exc}"
+    )
+
+
+def _drawn(item: tuple[int, object]) -> bytes:
+    """The PNG of ``item = (index, spec)``, or a :class:`FigureError` that names the figure
+    (what a worker runs)."""
+    _, spec = item
+    try:
+        return png(spec)
+    except Exception as exc:
+        raise FigureError(_failed(spec, exc)) from None
+
+
+def draw_all(specs: Sequence, pool=None) -> list[bytes]:
+    """The PNG of every spec, in their order.
+
+    With ``pool`` (an executor of :mod:`anmrehab.parallel` with several workers on this
+    machine) the figures are drawn in its workers, the costliest first (:func:`cost`);
+    otherwise here, one after the other. A cluster's workers (``pool.local`` false) are not
+    asked: their matplotlib and fonts may differ from this machine's, and a report must not
+    depend on where it was drawn. A figure that fails raises :class:`FigureError` naming it
+    (so does a worker that dies while drawing).
+    """
+    specs = list(specs)
+    items = list(enumerate(specs))
+    if pool is None or not getattr(pool, "local", True) or getattr(pool, "workers", 1) < 2:
+        return [_drawn(item) for item in items]
+    items.sort(key=lambda item: -cost(item[1]))
+    out: list[bytes | None] = [None] * len(specs)
+    try:
+        for (i, _), data in pool.map_unordered(_drawn, items):
+            out[i] = data
+    except FigureError:
+        raise
+    except Exception as exc:  # a worker that died, a figure that could not be sent
+        raise FigureError(
+            f"the figures could not be drawn in the worker processes: {type(exc).__name__}: {exc}"
+        ) from None
+    return out

@@ -11,7 +11,7 @@ import numpy as np
 
 from anmrehab.atomic import atomic_write_bytes
 
-__all__ = ["plot_learning", "save_figure"]
+__all__ = ["figure_png", "plot_learning", "save_figure"]
 
 
 def _plt():
@@ -20,11 +20,17 @@ def _plt():
     return plt
 
 
-def save_figure(fig, path, dpi: int = 150) -> Path:
+def figure_png(fig, dpi: int = 150) -> bytes:
+    """The PNG of a pyplot figure (cropped to what it draws), which is then closed."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     _plt().close(fig)
-    return atomic_write_bytes(path, buf.getvalue())
+    return buf.getvalue()
+
+
+def save_figure(fig, path, dpi: int = 150) -> Path:
+    """Write :func:`figure_png` of ``fig`` to ``path`` atomically; return the path."""
+    return atomic_write_bytes(path, figure_png(fig, dpi))
 
 
 def plot_learning(

@@ -2,8 +2,9 @@
 heat map (Table 20, Fig. 13). The Toronto report and the rehabilitation plan both embed them.
 
 Each function takes the analysis' result object (duck-typed: the attributes it reads are
-named in its docstring's class) and writes one PNG atomically, at 150 dpi; nothing here
-computes. From synthetic data the title says so (once, whether or not ``title`` does).
+named in its docstring's class) and returns one PNG's bytes (``*_png``) or writes it
+atomically, at 150 dpi; nothing here computes. From synthetic data the title says so (once,
+whether or not ``title`` does).
 """
 
 from __future__ import annotations
@@ -21,7 +22,13 @@ from scipy.cluster.hierarchy import dendrogram
 
 from anmrehab.atomic import atomic_write_bytes
 
-__all__ = ["dendrogram_figure", "match_heatmap", "per_point_factor"]
+__all__ = [
+    "dendrogram_figure",
+    "dendrogram_png",
+    "match_heatmap",
+    "match_heatmap_png",
+    "per_point_factor",
+]
 
 DPI = 150
 FLAG = "SYNTHETIC DATA — "
@@ -34,6 +41,11 @@ def _flagged(text: str, synthetic: bool, width: int = 80) -> str:
 
 
 def dendrogram_figure(result, path, *, title: str | None = None) -> Path:
+    """Write :func:`dendrogram_png` to ``path`` atomically; return the path."""
+    return atomic_write_bytes(path, dendrogram_png(result, title=title))
+
+
+def dendrogram_png(result, *, title: str | None = None) -> bytes:
     """The dendrogram of a :class:`~anmrehab.rehab.clustering.ClusterResult` (Fig. 12) as a PNG
     (matplotlib Agg, no global state): the cut, and the representatives in bold."""
 
@@ -66,7 +78,7 @@ def dendrogram_figure(result, path, *, title: str | None = None) -> Path:
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
-    return atomic_write_bytes(path, buf.getvalue())
+    return buf.getvalue()
 
 
 def per_point_factor(metric: str, points: int) -> float:
@@ -77,6 +89,11 @@ def per_point_factor(metric: str, points: int) -> float:
 
 
 def match_heatmap(result, path, *, title: str | None = None, points: int | None = None) -> Path:
+    """Write :func:`match_heatmap_png` to ``path`` atomically; return the path."""
+    return atomic_write_bytes(path, match_heatmap_png(result, title=title, points=points))
+
+
+def match_heatmap_png(result, *, title: str | None = None, points: int | None = None) -> bytes:
     """Heat-map of a :class:`~anmrehab.rehab.matching.MatchResult` (Table 20, Fig. 13): the
     patients × healthy matrix, rows in dendrogram order with the dendrogram at the left;
     missing cells grey and marked "–", each patient's nearest cell outlined. With ``points``
@@ -142,4 +159,4 @@ def match_heatmap(result, path, *, title: str | None = None, points: int | None 
     fig.suptitle(text, fontsize=9.5, color="firebrick" if result.synthetic else "black")
     buf = io.BytesIO()
     fig.savefig(buf, format="png", bbox_inches="tight")
-    return atomic_write_bytes(path, buf.getvalue())
+    return buf.getvalue()

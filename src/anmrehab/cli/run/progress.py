@@ -24,7 +24,7 @@ from anmrehab.errors import ClusterError
 from anmrehab.folders import check_output
 from anmrehab.parallel import parse_scheduler
 
-__all__ = ["PRELOAD", "Display", "interval", "run_progress", "runs_line", "start"]
+__all__ = ["PRELOAD", "Display", "findings", "interval", "run_progress", "runs_line", "start"]
 
 #: What a worker process imports once: the chain executor and everything it runs.
 PRELOAD = ("anmrehab.experiments.framework.chain",)
@@ -160,3 +160,13 @@ def runs_line(outcome, amount: str, seconds: float, executor) -> str:
         f"{n} runs ({outcome.executed} run now, {n - outcome.executed} already done), "
         f"{amount}, {seconds:.1f} s on {executor.description}"
     )
+
+
+def findings(outcome, ids, *, prefix: bool) -> list[str]:
+    """The first two findings of the tables ``ids``, as lines (``prefix``: led by the id)."""
+    out = []
+    for sec in outcome.results:
+        for t in sec.tables:
+            if t.id in ids:
+                out += [f"  {t.id}: {f}" if prefix else f"  {f}" for f in t.findings[:2]]
+    return out

@@ -145,7 +145,9 @@ def _flag(manifest: dict) -> str | None:
     return synthetic_banner({"synthetic": data.get("synthetic"), "synthetic_info": info})
 
 
-def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=None) -> list[Path]:
+def write_report(
+    out, sections, manifest: dict, *, figures: bool = True, finish=None, pool=None
+) -> list[Path]:
     """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``compare.md``,
     ``compare.html`` and ``compare_verdict.json`` to ``out``; from synthetic data every file
     says so."""
@@ -160,7 +162,9 @@ def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=
         verdict_note="",
         index_href="../../index.html",
     )
-    return write_document(out, sections, manifest, report, figures=figures, finish=finish)
+    return write_document(
+        out, sections, manifest, report, figures=figures, finish=finish, pool=pool
+    )
 
 
 def compare(

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from anmrehab.anm.memory import memory_estimate
 from anmrehab.arm.movements import N_POINTS
+from anmrehab.errors import FigureError
 from anmrehab.experiments.framework.folder import begin, finish, open_folder
 from anmrehab.experiments.framework.plan import RunPlan
 from anmrehab.experiments.framework.store import run_specs
@@ -78,7 +79,8 @@ def run_plan(
     """Run ``plan`` through ``executor`` and tabulate it (see the module docstring).
 
     ``tabulate(plan, records)`` returns the sections (``ExperimentResult`` s);
-    ``report(out, sections, manifest, finish=hook)`` writes them and returns the files written;
+    ``report(out, sections, manifest, finish=hook, pool=executor)`` writes them (its figures
+    drawn in the executor's workers when they are this machine's) and returns the files written;
     ``hook()`` finishes the manifest and returns it (if the report calls it, its wall time is
     final: the pages print the wall time the manifest keeps).
     ``progress(runs_done, runs_total, budget_done, budget_total)`` is called at the start and
@@ -125,7 +127,13 @@ def run_plan(
             )
             return finished[-1]
 
-        written = report(plan.out, sections, manifest, finish=hook)
+        try:
+            written = report(plan.out, sections, manifest, finish=hook, pool=executor)
+        except FigureError as exc:
+            raise FigureError(
+                f"{exc}; every run is recorded in {plan.out}: run the same command again to "
+                f"write the report (with --no-plot, without its figures)"
+            ) from None
         manifest = finished[-1] if finished else hook()
     note_written(plan.out, plan.command)
     release(plan.out)

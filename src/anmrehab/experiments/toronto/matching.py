@@ -33,7 +33,7 @@ from anmrehab.experiments.toronto.runs import ADAPTIVE_TABLES
 from anmrehab.experiments.verdicts import MIN_RANK, spearman, verdict
 from anmrehab.report.figures import ImageFigure
 from anmrehab.report.tables import Column, Table
-from anmrehab.report.trsp_figures import dendrogram_figure, match_heatmap, per_point_factor
+from anmrehab.report.trsp_figures import dendrogram_png, match_heatmap_png, per_point_factor
 from anmrehab.report.verdict import Check
 
 __all__ = ["EXPERIMENT", "PATIENT", "dendrograms", "specs", "tables"]
@@ -221,12 +221,12 @@ def dendrograms(data: TorontoData) -> list[ImageFigure]:
     return out
 
 
-def _dendrogram(result, path, title):
-    return dendrogram_figure(result, path, title=title)
+def _dendrogram(result, title: str) -> bytes:
+    return dendrogram_png(result, title=title)
 
 
-def _heatmap(result, path, title):
-    return match_heatmap(result, path, title=title, points=N_POINTS)
+def _heatmap(result, title: str) -> bytes:
+    return match_heatmap_png(result, title=title, points=N_POINTS)
 
 
 def heatmaps(data: TorontoData) -> list[ImageFigure]:

@@ -139,10 +139,14 @@ REPORT = document.Report(
 )
 
 
-def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=None) -> list[Path]:
+def write_report(
+    out, sections, manifest: dict, *, figures: bool = True, finish=None, pool=None
+) -> list[Path]:
     """Write every table (CSV, per-seed CSV, Markdown), figure (PNG), ``report.md``,
     ``report.html`` and ``report_verdict.json``, labelled synthetic when the data is."""
-    return document.write_report(out, sections, manifest, REPORT, figures=figures, finish=finish)
+    return document.write_report(
+        out, sections, manifest, REPORT, figures=figures, finish=finish, pool=pool
+    )
 
 
 def reproduce_toronto(

@@ -107,10 +107,14 @@ REPORT = Report(
 )
 
 
-def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=None) -> list[Path]:
+def write_report(
+    out, sections, manifest: dict, *, figures: bool = True, finish=None, pool=None
+) -> list[Path]:
     """Write every table (CSV, Markdown), figure (PNG), ``report.md``, ``report.html`` and
     ``report_verdict.json`` (``finish``: see :func:`anmrehab.report.document.write_report`)."""
-    return write_document(out, sections, manifest, REPORT, figures=figures, finish=finish)
+    return write_document(
+        out, sections, manifest, REPORT, figures=figures, finish=finish, pool=pool
+    )
 
 
 def reproduce_world(

@@ -119,18 +119,15 @@ def _pairs(names, count, offset):
 
 @lru_cache(maxsize=1)
 def _toronto():
-    import tempfile
-
     from anmrehab.data import trsp
-    from anmrehab.data.trsp.synth import write_synthetic
+    from anmrehab.data.trsp.synth import synthetic_dataset
 
-    with tempfile.TemporaryDirectory() as tmp:
-        ds = trsp.load_dataset(write_synthetic(tmp, seed=0, profile="full"))
-        normal, comp = {}, {}
-        for side in ("L", "R"):
-            normal.update(trsp.centrals(ds, group="healthy", side=side, compensation=None))
-            comp.update(trsp.centrals(ds, group="healthy", side=side, compensation="LnFwr"))
-        b = trsp.dataset_bounds(ds)
+    ds = synthetic_dataset(seed=0, profile="full")  # the user's cache, or made and kept there
+    normal, comp = {}, {}
+    for side in ("L", "R"):
+        normal.update(trsp.centrals(ds, group="healthy", side=side, compensation=None))
+        comp.update(trsp.centrals(ds, group="healthy", side=side, compensation="LnFwr"))
+    b = trsp.dataset_bounds(ds)
     pairs = {}
     for (subj, mov, side, _), traj in sorted(comp.items()):
         key = (subj, mov, side, None)

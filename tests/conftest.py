@@ -3,6 +3,9 @@
 - **Numba's cache** goes to a folder in the system's temporary directory (one per user,
   kept between runs so that kernels compile once), never into the source tree: the variable
   is set before numba is first imported. An ``NUMBA_CACHE_DIR`` already set wins.
+- **anmrehab's own cache** (the synthetic TRSP stand-in, :mod:`anmrehab.caches`) goes to a
+  folder of its own in the temporary directory (one per user, kept between runs), never the
+  user's: ``ANMREHAB_CACHE_DIR``, unless already set.
 - **Hypothesis** runs derandomised in CI: with ``CI`` set (``.ci/run`` sets it) the ``ci``
   profile is loaded, whose examples follow from each test alone; ``HYPOTHESIS_PROFILE``
   chooses a profile by name.
@@ -23,7 +26,13 @@ def numba_cache_dir() -> str:
     return str(Path(tempfile.gettempdir()) / f"anmrehab-numba-cache-{user}")
 
 
+def anmrehab_cache_dir() -> str:
+    user = os.getuid() if hasattr(os, "getuid") else os.environ.get("USERNAME", "user")
+    return str(Path(tempfile.gettempdir()) / f"anmrehab-test-cache-{user}")
+
+
 os.environ.setdefault("NUMBA_CACHE_DIR", numba_cache_dir())
+os.environ.setdefault("ANMREHAB_CACHE_DIR", anmrehab_cache_dir())
 if "numba" in sys.modules:  # imported before this file (a plugin): make it read the variable
     from numba.core.config import reload_config
 
@@ -46,8 +55,9 @@ settings.load_profile(PROFILE)
 
 
 def pytest_report_header(config):
-    """Say which hypothesis profile and numba cache the run uses."""
+    """Say which hypothesis profile and caches the run uses."""
     return [
         f"hypothesis profile: {PROFILE}",
         f"numba cache: {os.environ['NUMBA_CACHE_DIR']}",
+        f"anmrehab cache: {os.environ['ANMREHAB_CACHE_DIR']}",
     ]

@@ -1,4 +1,5 @@
-"""numba's kernel cache and matplotlib's config folder: always somewhere writable.
+"""numba's kernel cache, matplotlib's config folder and anmrehab's own cache: always somewhere
+writable.
 
 numba caches each compiled kernel (``@njit(cache=True)``) beside its source, in the package's
 ``__pycache__``, or else in the user's cache folder (``~/.cache/numba``). When neither can be
@@ -9,6 +10,11 @@ every start that it made a temporary folder. :func:`ensure_writable_caches`, run
 ``NUMBA_CACHE_DIR`` and ``MPLCONFIGDIR`` at the first writable folder of
 ``$XDG_CACHE_HOME/anmrehab/<tool>`` (``~/.cache/anmrehab/<tool>``) and a folder of this user's
 in the system's temporary directory. A variable set by the user always wins.
+
+anmrehab's own cache (:func:`cache_folder`: the synthetic TRSP stand-in, say) follows the same
+rule: ``$ANMREHAB_CACHE_DIR/<what>`` if the user set it, else the first writable of
+``$XDG_CACHE_HOME/anmrehab/<what>`` and this user's folder in the temporary directory; None
+(nothing cached) when none can be written.
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
-__all__ = ["cache_dirs_for", "ensure_writable_caches"]
+__all__ = ["CACHE_VARIABLE", "cache_dirs_for", "cache_folder", "ensure_writable_caches"]
 
 
 def _writable(folder: Path) -> bool:
@@ -60,6 +66,27 @@ def _fallback(tool: str, env: Mapping[str, str]) -> str | None:
         if folder is not None and _writable(folder):
             return str(folder)
     return None  # nowhere to write: the tool says so itself
+
+
+#: The variable that moves anmrehab's own cache (:func:`cache_folder`).
+CACHE_VARIABLE = "ANMREHAB_CACHE_DIR"
+
+
+def cache_folder(what: str, env: Mapping[str, str] | None = None) -> Path | None:
+    """A writable folder for anmrehab's cache of ``what`` (made if missing), or None.
+
+    ``$ANMREHAB_CACHE_DIR/<what>`` when the variable is set (None if that cannot be written:
+    the user's choice is not second-guessed), else the first writable of
+    ``$XDG_CACHE_HOME/anmrehab/<what>`` (``~/.cache/anmrehab/<what>``) and
+    ``anmrehab-<what>-<uid>`` in the temporary directory (this user's own, mode 0700).
+    """
+    env = os.environ if env is None else env
+    chosen = env.get(CACHE_VARIABLE)
+    if chosen:
+        folder = Path(chosen) / what
+        return folder if _writable(folder) else None
+    found = _fallback(what, env)
+    return Path(found) if found else None
 
 
 def cache_dirs_for(package: Path, env: Mapping[str, str]) -> dict[str, str]:

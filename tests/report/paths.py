@@ -1,15 +1,18 @@
 """Temporary paths in a file's text: what no committed result may hold (a folder that is gone
-once the command ends says nothing about where the result came from)."""
+once the command ends, or a cache of this machine's, says nothing about where the result came
+from)."""
 
 import re
 import tempfile
 from pathlib import Path
 
 #: A temporary folder: the system's (``/tmp``, ``/var/tmp``, macOS's ``/var/folders``, a
-#: Windows ``Temp``), pytest's, or one ``tempfile.mkdtemp`` named (``tmpab12_cd3``).
+#: Windows ``Temp``), pytest's, or one ``tempfile.mkdtemp`` named (``tmpab12_cd3``); or
+#: anmrehab's cache (``~/.cache/anmrehab/…``, ``$ANMREHAB_CACHE_DIR/trsp-synth/…``).
 TEMPORARY = re.compile(
     r"(?<![\w.])(/tmp/|/var/tmp/|/private/var/folders/|/var/folders/|[A-Za-z]:\\[^\s\"']*\\Temp\\"
-    r"|pytest-of-|/tmp[a-z0-9_]{6,}\b|\btmp[a-z0-9_]{8}\b|anmrehab-trsp-[a-z0-9_]{6,})"
+    r"|pytest-of-|/tmp[a-z0-9_]{6,}\b|\btmp[a-z0-9_]{8}\b|anmrehab-trsp-[a-z0-9_]{6,}"
+    r"|[/\\]\.cache[/\\]anmrehab\b|trsp-synth[/\\])"
 )
 #: Files read as text when scanning a folder.
 TEXT_SUFFIXES = {".md", ".html", ".json", ".csv", ".yaml", ".yml", ".txt", ".urdf", ".xml"}

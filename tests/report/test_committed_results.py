@@ -22,6 +22,8 @@ def test_the_pattern_finds_temporary_paths():
     assert temporary_paths("C:\\Users\\me\\AppData\\Local\\Temp\\x")
     assert temporary_paths("/private/var/folders/ab/T/pytest-of-me/pytest-1/x")
     assert temporary_paths("made in tmpab12cd3x") and temporary_paths("x", "x")
+    assert temporary_paths('"source": "/home/me/.cache/anmrehab/trsp-synth/g1-seed0.npz"')
+    assert temporary_paths("read from /data/mine/trsp-synth/g1-seed0-full-0123.npz")
     assert not temporary_paths("generated in a temporary folder; results/world/table3.csv")
     assert not temporary_paths("the attempt/tmpfile, template_tmp, /tmpl")
 

@@ -10,12 +10,12 @@ __all__ = ["toronto_dataset"]
 
 
 def toronto_dataset(trsp: str | None, console):
-    """The TRSP dataset at ``trsp``, or the synthetic stand-in (seed 0, full profile) made in a
-    temporary folder; and its provenance and banner."""
+    """The TRSP dataset at ``trsp``, or the synthetic stand-in (seed 0, full profile; made
+    once, then read from the user's cache); and its provenance and banner."""
     if trsp is None:
         console.print(
-            "no --trsp: generating the synthetic stand-in (seed 0, profile full) in a temporary "
-            "folder"
+            "no --trsp: the synthetic stand-in (seed 0, profile full), made once and kept in "
+            "the user's cache"
         )
     ds, info = load_or_synthesize(trsp)
     flag = banner(info)

@@ -6,11 +6,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from anmrehab.anm import ANMParams
-from anmrehab.data.trsp import N_POINTS as TRSP_POINTS
 from anmrehab.errors import OptionError
 from anmrehab.experiments.world import movements as world
 
-__all__ = ["K_INTERMEDIATE", "SOURCE", "SUITES", "Comparison", "evals_per_cycle", "points"]
+__all__ = ["K_INTERMEDIATE", "SOURCE", "SUITES", "Comparison", "evals_per_cycle"]
 
 SUITES = ("world", "toronto")
 SOURCE = world.ALL4  # Table 8's source (experiments/world/transfer.py)
@@ -21,17 +20,15 @@ K_INTERMEDIATE = 2
 @dataclass
 class Comparison:
     """The comparison's own context (``RunPlan.context``): the suite, fitness evaluations per
-    ANM cycle, the progressive pairs (name, input, target) and where the data came from."""
+    ANM cycle, the progressive pairs (name, input, target), where the data came from, and the
+    points of the suite's trajectories (a DTW over them, divided by this, is a DTW per point:
+    the Artificial World's, or the Toronto pairs' own)."""
 
     suite: str
     per_cycle: int
     pairs: list[dict] = field(default_factory=list)
     data: dict = field(default_factory=dict)
-
-
-def points(suite: str) -> int:
-    """Points of a trajectory in ``suite`` (a DTW over them is its DTW per point)."""
-    return world.N_POINTS if suite == "world" else TRSP_POINTS
+    points: int = world.N_POINTS
 
 
 def evals_per_cycle(params: ANMParams) -> int:

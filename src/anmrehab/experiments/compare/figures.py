@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from anmrehab.experiments.compare.context import points
 from anmrehab.experiments.compare.learners import COLORS, LABELS, LEARNERS
 from anmrehab.experiments.compare.legs import leg_history
 from anmrehab.experiments.framework.plan import RunPlan
@@ -75,7 +74,7 @@ def world_curves(p: RunPlan, records: dict, wf: pd.DataFrame) -> list[CurveFigur
             caption="Dashed: the best-constant DTW (and the inverse-kinematics floor where it "
             "is above zero). DTW per point, cm.",
             table=f"compare_{p.context.suite}_tasks",
-            y_factor=100 / points(p.context.suite),
+            y_factor=100 / p.context.points,
         ),
     ]
 

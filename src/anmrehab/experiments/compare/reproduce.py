@@ -4,12 +4,12 @@
 from __future__ import annotations
 
 import difflib
+import pkgutil
 from functools import partial
 from pathlib import Path
 
 from anmrehab.errors import OptionError
 from anmrehab.experiments.compare.context import SUITES, Comparison, evals_per_cycle
-from anmrehab.experiments.compare.data import toronto_pairs
 from anmrehab.experiments.compare.learners import BOUNDS, LEARNERS
 from anmrehab.experiments.compare.sections import results
 from anmrehab.experiments.compare.specs import (
@@ -22,7 +22,7 @@ from anmrehab.experiments.compare.specs import (
 from anmrehab.experiments.framework.plan import RunPlan, seed_list
 from anmrehab.experiments.framework.run import Outcome, run_plan
 from anmrehab.experiments.scales import SCALES, CompareScale
-from anmrehab.experiments.toronto.data import banner as synthetic_banner
+from anmrehab.experiments.synthetic import banner as synthetic_banner
 from anmrehab.report.document import (
     Report,
     plural,
@@ -33,6 +33,10 @@ from anmrehab.report.document import write_report as write_document
 __all__ = ["COMMAND", "compare", "header_lines", "plan", "write_report"]
 
 COMMAND = "anmrehab compare"
+#: The Toronto suite's pairs, loaded by name (:func:`pkgutil.resolve_name`, as the command
+#: line loads its commands) when that suite is asked for: the world suite does not import the
+#: TRSP readers or SciPy's signal tools.
+TORONTO_PAIRS = "anmrehab.experiments.compare.data:toronto_pairs"
 
 
 def _priority(spec) -> float:
@@ -70,7 +74,8 @@ def plan(
         ctx.pairs = world_pairs(p)
         p.specs = world_specs(p) + progressive_specs(p, "arm", None)
     else:
-        ctx.pairs, bounds, ctx.data = toronto_pairs(sc, data)
+        ctx.pairs, bounds, ctx.data = pkgutil.resolve_name(TORONTO_PAIRS)(sc, data)
+        ctx.points = len(ctx.pairs[0]["target"])  # every central trajectory's
         ctx.data["pairs"] = [x["name"] for x in ctx.pairs]
         ctx.data["bounds"] = bounds.tolist()
         p.specs = progressive_specs(p, "cartesian", bounds) + toronto_bound_specs(p, bounds)

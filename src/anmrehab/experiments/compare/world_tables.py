@@ -7,7 +7,6 @@ import math
 
 import pandas as pd
 
-from anmrehab.experiments.compare.context import points
 from anmrehab.experiments.compare.learner_tables import EVALS, fmt_wins, per_learner_table, ratio
 from anmrehab.experiments.compare.learners import BOUNDS, LABELS, LEARNERS
 from anmrehab.experiments.compare.legs import leg_at
@@ -91,7 +90,7 @@ def world_tables(p: RunPlan, records: dict) -> tuple[list[Table], pd.DataFrame]:
     summ["evals"] = [int(g.get_group(n)["n_evals"].median()) for n in summ["learner"]]
     summ["anm_seed_wins"] = [_seed_wins(wf, n) for n in summ["learner"]]
     summ.insert(1, "label", [LABELS[n] for n in summ["learner"]])
-    n_pts = points(p.context.suite)
+    n_pts = p.context.points
     head = per_learner_table(
         f"compare_{p.context.suite}_summary",
         f"Final DTW after {budget:,} fitness evaluations, every learner "

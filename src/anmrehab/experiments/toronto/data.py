@@ -4,23 +4,23 @@ participant's LnFwr compensatory and normal central trajectories, and the patien
 the healthy LnFwr movements (Table 20, Fig. 13).
 
 The data comes from a TRSP folder, or (:func:`load_or_synthesize` without a path) from the
-synthetic stand-in written to a temporary folder; :func:`banner` is the line that says so.
+synthetic stand-in (made once, then kept in the user's cache); :func:`banner` is the line that
+says so.
 """
 
 from __future__ import annotations
 
 import hashlib
-import tempfile
 import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from anmrehab.data.trsp import MOVEMENTS, SIDES, Dataset, TRSPWarning, centrals, load_dataset
-from anmrehab.data.trsp.synth import write_synthetic
+from anmrehab.data.trsp.synth import synthetic_dataset
 from anmrehab.errors import DatasetError, OptionError
+from anmrehab.experiments.synthetic import banner
 from anmrehab.rehab.clustering import ClusterResult, cluster_movement
 from anmrehab.rehab.matching import MatchResult, match_patients
 from anmrehab.rehab.plan_source import BOUNDS_SCOPES, learner_bounds
@@ -40,8 +40,9 @@ COMPENSATION = "LnFwr"
 def load_or_synthesize(
     path=None, *, synth_seed: int = 0, profile: str = "full"
 ) -> tuple[Dataset, dict]:
-    """The dataset at ``path``, or (``path`` None) the synthetic stand-in of ``synth_seed``,
-    written to a temporary folder, loaded, and removed. Returns the dataset and a provenance
+    """The dataset at ``path``, or (``path`` None) the synthetic stand-in of ``synth_seed``
+    (generated in a temporary folder and read back, once: the user's cache keeps it,
+    :func:`~anmrehab.data.trsp.synth.synthetic_dataset`). Returns the dataset and a provenance
     dict (``synthetic``, ``source``, ``synthetic_info``)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", TRSPWarning)
@@ -49,9 +50,7 @@ def load_or_synthesize(
             ds = load_dataset(path)
             source = _source(ds)
         else:
-            with tempfile.TemporaryDirectory(prefix="anmrehab-trsp-") as tmp:
-                write_synthetic(Path(tmp), seed=synth_seed, profile=profile)
-                ds = load_dataset(tmp)
+            ds = synthetic_dataset(seed=synth_seed, profile=profile)
             source = (
                 f"synthetic stand-in (anmrehab trsp synth --seed {synth_seed} --profile "
                 f"{profile}), generated in a temporary folder"
@@ -72,18 +71,6 @@ def _source(ds: Dataset) -> str:
     si = ds.synthetic_info or {}
     how = " ".join(f"--{k} {si[k]}" for k in ("seed", "profile") if k in si)
     return f"synthetic stand-in (anmrehab trsp synth {how}), read from a folder".replace("  ", " ")
-
-
-def banner(info: dict) -> str | None:
-    """The one line that says the data is synthetic (None for real data)."""
-    if not info.get("synthetic"):
-        return None
-    si = info.get("synthetic_info") or {}
-    bits = ", ".join(f"{k} {si[k]}" for k in ("seed", "profile", "generator_version") if k in si)
-    return (
-        f"SYNTHETIC DATA: a synthetic stand-in for the TRSP recordings ({bits}); these "
-        f"results say nothing about real people"
-    )
 
 
 @dataclass

@@ -29,9 +29,11 @@ One module per idea: :mod:`.params` (the constants), :mod:`.cohort` (who has whi
 :mod:`.people` (styles, bodies, the camera, the random streams), :mod:`.timeline` (the
 repetitions in time), :mod:`.body` (the hand's path and the skeleton), :mod:`.sensor` (the
 camera transform and the noise), :mod:`.trials` (one trial in memory) and :mod:`.write`
-(the tree on disk).
+(the tree on disk); :mod:`.cache` keeps the dataset it makes, read back, in the user's cache
+folder (:func:`synthetic_dataset`), for the commands that learn on it.
 """
 
+from anmrehab.data.trsp.synth.cache import synthetic_dataset
 from anmrehab.data.trsp.synth.cohort import PROFILES, plan
 from anmrehab.data.trsp.synth.params import PARAMS, SynthParams, synth_params_markdown
 from anmrehab.data.trsp.synth.trials import SynthTrial, generate, synth_trial
@@ -48,5 +50,6 @@ __all__ = [
     "plan",
     "synth_params_markdown",
     "synth_trial",
+    "synthetic_dataset",
     "write_synthetic",
 ]

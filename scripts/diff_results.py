@@ -12,7 +12,8 @@ what differs:
   that a changed number shows under its column name;
 - Markdown: per table, the columns whose cells differ (by header), then any other differing
   lines;
-- HTML and other text: the differing lines (the first few of them);
+- HTML: per table, the columns whose cells differ (by header), then any other differing text;
+- other text: the differing lines (the first few of them);
 - JSON: the keys (dotted paths, list items by index) whose values differ;
 - anything else (PNG): only that the bytes differ.
 
@@ -31,13 +32,14 @@ import io
 import json
 import re
 import sys
+from html.parser import HTMLParser
 from pathlib import Path
 
 SHOW_LINES = 6
 #: What differs between two runs of the same code: wall times, dates, durations, the machine.
 TIME = re.compile(
     r"wall|elapsed|duration|time_s|run time|started|finished|invocations|machine|Machine:"
-    r"|executor|Runs: \d+ \(",
+    r"|executor|Runs: \d+ \(|\bdate\b|\d{4}-\d\d-\d\dT\d\d:\d\d",
     re.IGNORECASE,
 )
 
@@ -121,13 +123,62 @@ def md_diff(old: str, new: str) -> list[str]:
     differing lines."""
     ta, oa = _md_tables(old)
     tb, ob = _md_tables(new)
+    return _table_diff(ta, tb) + text_diff("\n".join(oa), "\n".join(ob))
+
+
+class _HTMLTables(HTMLParser):
+    """The tables of an HTML page (rows of cell texts) and its text outside them."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables: list[list[list[str]]] = []
+        self.other: list[str] = []
+        self._open: list[list[list[str]]] = []
+        self._row: list[str] | None = None
+        self._cell: list[str] | None = None
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "table":
+            self._open.append([])
+            self.tables.append(self._open[-1])
+        elif tag == "tr" and self._open:
+            self._row = []
+        elif tag in ("td", "th") and self._row is not None:
+            self._cell = []
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th") and self._cell is not None and self._row is not None:
+            self._row.append(" ".join("".join(self._cell).split()))
+            self._cell = None
+        elif tag == "tr" and self._row is not None and self._open:
+            self._open[-1].append(self._row)
+            self._row = None
+        elif tag == "table" and self._open:
+            self._open.pop()
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell.append(data)
+        elif not self._open and data.strip():
+            self.other.append(data.strip())
+
+
+def _html_tables(text: str) -> tuple[list[list[list[str]]], list[str]]:
+    parser = _HTMLTables()
+    parser.feed(text)
+    parser.close()
+    return parser.tables, parser.other
+
+
+def _table_diff(ta: list, tb: list) -> list[str]:
+    """Per table the columns whose cells differ, ``table k: header (n rows)``."""
     out = []
     if len(ta) != len(tb):
         out.append(f"{len(ta)} tables there, {len(tb)} here")
     for k, (a, b) in enumerate(zip(ta, tb, strict=False), start=1):
         if a == b:
             continue
-        if len(a) != len(b) or a[0] != b[0]:
+        if not a or not b or len(a) != len(b) or a[0] != b[0]:
             out.append(f"table {k}: its shape or header differs")
             continue
         for j, head in enumerate(a[0]):
@@ -136,7 +187,14 @@ def md_diff(old: str, new: str) -> list[str]:
             )
             if n:
                 out.append(f"table {k}: {head} ({n} rows)")
-    return out + text_diff("\n".join(oa), "\n".join(ob))
+    return out
+
+
+def html_diff(old: str, new: str) -> list[str]:
+    """Per table the columns whose cells differ, then the other differing text."""
+    ta, oa = _html_tables(old)
+    tb, ob = _html_tables(new)
+    return _table_diff(ta, tb) + text_diff("\n".join(oa), "\n".join(ob))
 
 
 def text_diff(old: str, new: str) -> list[str]:
@@ -171,6 +229,8 @@ def compare(old_root: Path, new_root: Path) -> tuple[list[tuple[str, str, list[s
             what = json_diff(ta, tb)
         elif suffix == ".md":
             what = md_diff(ta, tb)
+        elif suffix == ".html":
+            what = html_diff(ta, tb)
         else:
             what = text_diff(ta, tb)
         times = bool(what) and all(TIME.search(w) for w in what)

@@ -5,6 +5,7 @@ import json
 import pytest
 
 from anmrehab.cli import main
+from anmrehab.report import figures
 
 
 def run(args, capsys):
@@ -49,6 +50,26 @@ def test_rerun_skips_done_and_refuses_other_settings(tmp_path, capsys):
     err = capsys.readouterr().err
     assert exc.value.code == 2 and "other settings" in err and "seeds" in err
     assert err.count("\n") == 1
+
+
+def test_a_figure_that_fails_is_one_line_and_the_runs_stay(tmp_path, capsys, monkeypatch):
+    out = str(tmp_path / "w")
+    args = ["--scale", "smoke", "--seeds", "1", "--workers", "1", "--out", out]
+    run([*args, "--no-plot"], capsys)
+
+    def broken(spec, plt):
+        raise RuntimeError("no room\non this page")
+
+    monkeypatch.setitem(figures._KINDS, figures.CurveFigure, broken)
+    with pytest.raises(SystemExit) as exc:
+        run(args, capsys)
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and err.count("\n") == 1, err
+    assert err.startswith("anmrehab: error: figure table3_curves (beside table3) could not be ")
+    assert "RuntimeError: no room on this page" in err and f"every run is recorded in {out}" in err
+    monkeypatch.undo()
+    again = run(args, capsys)
+    assert "(0 run now" in again.out and (tmp_path / "w" / "table3_curves.png").is_file()
 
 
 @pytest.mark.parametrize(

@@ -95,6 +95,31 @@ def test_sigint_works_in_the_background_and_resumes(tmp_path, capsys):
         assert (out / table.name).read_bytes() == table.read_bytes(), table.name
 
 
+def test_ctrl_c_while_the_workers_draw_leaves_a_folder_that_resumes(tmp_path, capsys):
+    out = tmp_path / "fig"
+    argv = [*SMOKE[:-1], "--seeds", "2", "--workers", "2", "--out", out]  # with figures
+    with (tmp_path / "err").open("w") as err_file:
+        proc = subprocess.Popen(
+            _anmrehab(*argv), stdout=subprocess.DEVNULL, stderr=err_file, start_new_session=True
+        )
+        parent = psutil.Process(proc.pid)
+        # every run recorded: the tables are made and the figures drawn in the workers now
+        _wait(lambda: _records(out) >= 2 * 16, 300, "every run recorded")
+        family = parent.children(recursive=True)
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=120)
+    err = (tmp_path / "err").read_text()
+    if proc.returncode == 0:  # the report was done before the signal came: nothing to test
+        pytest.skip("the figures were drawn before the interrupt")
+    assert proc.returncode == 130, err
+    assert "interrupted; 32/32 runs are recorded" in err and "Traceback" not in err, err
+    _, alive = psutil.wait_procs(family, timeout=60)
+    assert not alive, [p.cmdline()[-1][:60] for p in alive]
+    assert not (out / "report.md").exists()
+    code, stdout, _ = run_cli([*argv[:-3], "1", "--out", out], capsys)
+    assert code == 0 and "(0 run now" in stdout and (out / "table3_curves.png").is_file()
+
+
 def test_sigterm_stops_learn_like_ctrl_c(box, tmp_path):
     out = tmp_path / "r"
     argv = _anmrehab("learn", "--input", box["W"], "--target", box["W2"], "--task", "cartesian",

@@ -39,7 +39,8 @@ from anmrehab.errors import CheckpointError, OptionError
 from anmrehab.folders import check_output, check_resume, make_output
 from anmrehab.metrics import improvement_rate
 from anmrehab.report.plots import plot_learning
-from anmrehab.resources import check_memory
+from anmrehab.resources import check_memory, check_time
+from anmrehab.schema.files import RunJson, read_json
 from anmrehab.tasks import make_task
 
 __all__ = ["COMMAND", "RunResult", "check_fits", "default_params", "learn_run", "resume_run"]
@@ -51,6 +52,8 @@ MAX_RUN_JSON_BYTES = 16 << 20
 MAX_CHECKPOINT_BYTES = 1 << 30
 RUN_JSON = "run.json"
 CHECKPOINT = "checkpoint.npz"
+#: Seconds of the first cycles timed, before anything is written, for the time estimate.
+CALIBRATION_S = 0.3
 
 
 def default_params(kind: str) -> ANMParams:
@@ -178,6 +181,42 @@ def _init_params(init, kind: str, task) -> ANMParams:
     )
 
 
+def check_fires(anm: ANM) -> None:
+    """Refuse a learner none of whose neurons fires on the task's input: every output would be
+    the silent one, and no cycle could change it (degenerate automata, e.g. thresholds that no
+    energy reaches)."""
+    if not anm.state.raster.any():
+        p = anm.params
+        raise OptionError(
+            f"no neuron of the {p.n_subnets}×{p.neurons_per_subnet} initial population fires on "
+            f"this input with these parameters (thresholds {list(p.thresholds)}, energies "
+            f"{list(p.energies)}, refractory_neuron {p.refractory_neuron}): learning could "
+            f"not change the output; lower thresholds or refractory_neuron, or raise energies "
+            f"or n_readin"
+        )
+
+
+def _estimate(anm: ANM, left: int, *, go_ahead: bool, what: str) -> tuple[int, float]:
+    """Run the first cycles for :data:`CALIBRATION_S` (at least one, at most ``left``), and
+    refuse (:func:`anmrehab.resources.check_time`) if the rest would take hours; return the
+    cycles run and their seconds. They are cycles of the run itself: the history is the same
+    either way."""
+    t0 = time.perf_counter()
+    n = 0
+    while n < left and (n == 0 or time.perf_counter() - t0 < CALIBRATION_S):
+        anm.step()
+        n += 1
+    per_cycle = (time.perf_counter() - t0) / n
+    check_time(
+        per_cycle * (left - n),
+        what=what,
+        basis=f"{per_cycle * 1e3:,.2f} ms a cycle, measured on the first {n:,}",
+        fix="lower --cycles",
+        go_ahead=go_ahead,
+    )
+    return n, time.perf_counter() - t0
+
+
 def _finite(x):
     return None if x is None or not math.isfinite(x) else float(x)
 
@@ -197,6 +236,7 @@ def learn_run(
     plot: bool = True,
     max_rows: int | None = None,
     force: bool = False,
+    go_ahead: bool = False,
 ) -> RunResult:
     """Learn ``target`` from ``input`` for ``cycles`` cycles and write the run folder ``out``.
 
@@ -204,7 +244,9 @@ def learn_run(
     transfer learning. ``progress(cycle, total, best_dtw, cycles_per_second)`` is called after
     each cycle. Before any work the folder is checked (:func:`anmrehab.folders.check_output`:
     ``force`` writes into a folder holding other files), the inputs are read (at most
-    ``max_rows`` rows each) and the learner's memory is estimated (:func:`check_fits`).
+    ``max_rows`` rows each), the learner's memory is estimated (:func:`check_fits`), a
+    population none of whose neurons fires is refused (:func:`check_fires`), and a run
+    whose first cycles say it would take hours is refused unless ``go_ahead``.
     """
     if cycles < 1:
         raise OptionError(f"--cycles must be ≥ 1, got {cycles}")
@@ -224,7 +266,10 @@ def learn_run(
     else:
         check_fits(params or default_params(kind), task)
         anm = ANM(task, params or default_params(kind), seed=seed)
+    check_fires(anm)
     carry = anm.state.carry_over[-1][1] if anm.state.carry_over else None
+    start_cycle = int(anm.state.cycle)
+    first, first_s = _estimate(anm, cycles, go_ahead=go_ahead, what=f"learning {cycles:,} cycles")
     meta = {
         "anmrehab_version": __version__,
         "status": "running",
@@ -233,16 +278,16 @@ def learn_run(
         "input": str(Path(input_path).resolve()),
         "target": str(Path(target_path).resolve()),
         "target_dt": tgt.dt,
-        "seed": seed,
+        "seed": None if init is not None else seed,  # a transfer continues the saved stream
         "init": None if init is None else str(Path(init).resolve()),
         "cycles": int(cycles),
-        "cycles_done": 0,
-        "start_cycle": int(anm.state.cycle),
+        "cycles_done": first,
+        "start_cycle": start_cycle,
         "params": anm.params.to_dict(),
         "params_digest": anm.params.digest(),
         "best_constant_dtw": float(task.best_constant_dtw()),
         "carry_over_dtw": _finite(carry),
-        "wall_time_s": 0.0,
+        "wall_time_s": first_s,
         "machine": {
             "python": platform.python_version(),
             "platform": platform.platform(),
@@ -261,32 +306,44 @@ def resume_run(
     checkpoint_every: int = 200,
     plot: bool = True,
     max_rows: int | None = None,
+    go_ahead: bool = False,
 ) -> RunResult:
     """Continue the run in folder ``out`` (interrupted, or done and extended with ``cycles``);
-    the folder must be one :func:`learn_run` wrote, and writable."""
+    the folder must be one :func:`learn_run` wrote, and writable. The rest is refused if its
+    first cycles say it would take hours, unless ``go_ahead``."""
     out = check_resume(out, COMMAND)
-    try:
-        check_input_file(out / RUN_JSON, max_bytes=MAX_RUN_JSON_BYTES, raise_with="")
-        meta = json.loads((out / RUN_JSON).read_text())
-    except (OSError, ValueError) as exc:
-        raise OptionError(
-            f"--resume {out}: {RUN_JSON} is unreadable ({getattr(exc, 'msg', exc)}); the run "
-            f"cannot be continued: start a new one with --out"
-        ) from None
+    meta = read_json(
+        out / RUN_JSON,
+        RunJson,
+        what=f"the record of an `{COMMAND}` run",
+        fix="the run cannot be continued: start a new one with --out",
+        max_bytes=MAX_RUN_JSON_BYTES,
+    ).model_dump()
     if cycles is not None:
         if cycles < meta["cycles_done"]:
             raise OptionError(
                 f"--cycles {cycles} is fewer than the {meta['cycles_done']} already done"
             )
         meta["cycles"] = int(cycles)
+    try:
+        params = ANMParams.from_dict(meta["params"])
+    except OptionError as exc:
+        raise OptionError(
+            f"{out / RUN_JSON}: params: {exc}; the run cannot be continued: start a new one "
+            f"with --out"
+        ) from None
     inp = read_csv(meta["input"], max_rows=max_rows)
     tgt = read_csv(meta["target"], max_rows=max_rows)
     task = make_task(meta["task"], inp, tgt, name=Path(meta["target"]).stem, warn=False)
-    params = ANMParams.from_dict(meta["params"])
     check_fits(params, task)
     anm = ANM.load(out / CHECKPOINT, task, params)
     if anm.state.cycle - meta["start_cycle"] != meta["cycles_done"]:
         meta["cycles_done"] = anm.state.cycle - meta["start_cycle"]
+    left = meta["cycles"] - meta["cycles_done"]
+    if left > 0:
+        n, seconds = _estimate(anm, left, go_ahead=go_ahead, what=f"the {left:,} cycles left")
+        meta["cycles_done"] += n
+        meta["wall_time_s"] += seconds
     return _drive(anm, out, meta, progress, checkpoint_every, plot)
 
 
@@ -294,7 +351,7 @@ def _drive(
     anm: ANM, out: Path, meta: dict, progress, checkpoint_every: int, plot: bool
 ) -> RunResult:
     total = meta["cycles"]
-    done = meta["cycles_done"]
+    done = start = meta["cycles_done"]
     wall0 = meta["wall_time_s"]
     t0 = time.perf_counter()
     status = "done"
@@ -308,7 +365,7 @@ def _drive(
                     done,
                     total,
                     anm.state.elite_fitness,
-                    (done - meta["cycles_done"]) / max(elapsed, 1e-9),
+                    (done - start) / max(elapsed, 1e-9),
                 )
             if intr.hit:
                 status = "interrupted"

@@ -1,10 +1,12 @@
-"""What the machine has, and checks of a job against it: memory and cores.
+"""What the machine has, and checks of a job against it: memory, cores and time.
 
 - :func:`available_memory`: the memory free for new work now (Linux: ``MemAvailable`` of
   ``/proc/meminfo``; elsewhere the physical memory).
 - :func:`check_memory`: refuse, before any array is made, a job whose estimated size (from
   its parameters, e.g. :func:`anmrehab.anm.memory.memory_estimate`) does not fit.
 - :func:`cap_workers`: no more local worker processes than cores; more would only compete.
+- :func:`check_time`: refuse, before it starts, work estimated to take hours, unless the
+  user goes ahead (``--yes``).
 """
 
 from __future__ import annotations
@@ -13,8 +15,18 @@ import os
 import warnings
 
 from anmrehab.errors import OptionError
+from anmrehab.schema.limits import LONG_WORK_H
 
-__all__ = ["PROCESS_BYTES", "available_cores", "available_memory", "cap_workers", "check_memory"]
+__all__ = [
+    "LONG_WORK_S",
+    "PROCESS_BYTES",
+    "available_cores",
+    "available_memory",
+    "cap_workers",
+    "check_memory",
+    "check_time",
+    "duration",
+]
 
 #: What one Python process of this package takes before its arrays (interpreter, NumPy,
 #: numba, MuJoCo), added to every estimate.
@@ -83,3 +95,31 @@ def cap_workers(workers: int, *, option: str = "--workers") -> int:
         )
         return cores
     return workers
+
+
+#: Work estimated to take longer than this is refused unless the caller goes ahead (``--yes``).
+LONG_WORK_S = LONG_WORK_H * 3600.0
+
+
+def duration(seconds: float) -> str:
+    """A duration as people say it: ``40 s``, ``12 minutes``, ``3.2 hours``, ``7 days``."""
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.0f} minutes"
+    if seconds < 2 * 86400:
+        return f"{seconds / 3600:.1f} hours"
+    if seconds < 730 * 86400:
+        return f"{seconds / 86400:,.0f} days"
+    years = seconds / (365.25 * 86400)
+    return f"{years:,.0f} years" if years < 1e6 else f"{years:.1e} years"
+
+
+def check_time(seconds: float, *, what: str, basis: str, fix: str, go_ahead: bool) -> None:
+    """Refuse work estimated at more than :data:`LONG_WORK_S` unless ``go_ahead`` (``--yes``):
+    ``what`` would take about ``seconds`` here (``basis``: how that was estimated)."""
+    if seconds > LONG_WORK_S and not go_ahead:
+        raise OptionError(
+            f"{what} would take about {duration(seconds)} here ({basis}); {fix}, or add --yes "
+            f"to go ahead"
+        )

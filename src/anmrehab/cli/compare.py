@@ -6,7 +6,8 @@ from __future__ import annotations
 import click
 
 from anmrehab.cli.app import command
-from anmrehab.cli.options import executor_options, force_option, out_option
+from anmrehab.cli.options import executor_options, force_option, out_option, yes_option
+from anmrehab.schema.limits import bounds
 
 
 @command("compare", run="anmrehab.cli.run.compare:compare")
@@ -27,7 +28,7 @@ from anmrehab.cli.options import executor_options, force_option, out_option
 )
 @click.option(
     "--seeds",
-    type=click.IntRange(min=1),
+    type=click.IntRange(**bounds("--seeds")),
     default=None,
     help="Seeds 0..K-1 [default: 10; 2 at smoke scale].",
 )
@@ -43,6 +44,7 @@ from anmrehab.cli.options import executor_options, force_option, out_option
 @out_option("Run folder: tables, figures, compare.md/html, manifest.json and runs/ (resumable).")
 @click.option("--no-plot", is_flag=True, help="Skip the PNG figures.")
 @force_option
+@yes_option
 def compare_command():
     """The ANM against random search, a plain GA, CMA-ES and bounds, at equal evaluations.
 

@@ -7,6 +7,7 @@ import click
 
 from anmrehab.cli.app import command
 from anmrehab.cli.options import max_rows_option
+from anmrehab.schema.limits import bounds
 
 
 @command("dtw", run="anmrehab.cli.run.dtw:dtw")
@@ -19,7 +20,7 @@ from anmrehab.cli.options import max_rows_option
 )
 @click.option(
     "--radius",
-    type=click.IntRange(min=1),
+    type=click.IntRange(**bounds("--radius")),
     default=None,
     help="FastDTW radius (integer >= 1, default 1); only with --fast.",
 )

@@ -6,7 +6,8 @@ from __future__ import annotations
 import click
 
 from anmrehab.cli.app import command
-from anmrehab.cli.options import force_option, max_rows_option
+from anmrehab.cli.options import force_option, max_rows_option, yes_option
+from anmrehab.schema.limits import bounds
 
 NEEDED = "Required, unless --resume."
 
@@ -33,8 +34,14 @@ NEEDED = "Required, unless --resume."
     help="arm: outputs are motor angles (Eq. 1) through the arm's "
     "kinematics; cartesian: outputs are x, y, z (Eq. 2).",
 )
-@click.option("--cycles", type=click.IntRange(min=1), default=600, show_default=True)
-@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
+@click.option("--cycles", type=click.IntRange(**bounds("--cycles")), default=600, show_default=True)
+@click.option(
+    "--seed",
+    type=click.IntRange(**bounds("--seed")),
+    default=0,
+    show_default=True,
+    help="Seed of the learner's random stream (not with --init, which continues the checkpoint's).",
+)
 @click.option(
     "--out",
     metavar="DIR",
@@ -51,19 +58,21 @@ NEEDED = "Required, unless --resume."
     "--resume",
     "resume",
     metavar="DIR",
-    help="Continue the interrupted run in this folder (other options are ignored, "
-    "except --cycles, which may extend it).",
+    help="Continue the interrupted run in this folder, as it was started; only --cycles "
+    "(to extend it), --max-rows, --no-plot and --yes go with it.",
 )
 @click.option(
     "--set",
     "sets",
     multiple=True,
     metavar="NAME=VALUE",
-    help="Override an ANM parameter (see docs/parameters.md); repeatable.",
+    help="Override an ANM parameter (see docs/parameters.md); repeatable. Not with --init "
+    "or --resume, which keep their parameters.",
 )
 @max_rows_option("learning takes time that grows with the square of the length")
 @click.option("--no-plot", is_flag=True, help="Skip learning.png.")
 @force_option
+@yes_option
 def learn_command():
     """Learn a target trajectory with the ANM system and write a run folder.
 

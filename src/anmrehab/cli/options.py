@@ -5,8 +5,16 @@ from __future__ import annotations
 import click
 
 from anmrehab.cli.app import load
+from anmrehab.schema.limits import LONG_WORK_H, bounds
 
-__all__ = ["executor_options", "force_option", "max_rows_option", "normalised", "out_option"]
+__all__ = [
+    "executor_options",
+    "force_option",
+    "max_rows_option",
+    "normalised",
+    "out_option",
+    "yes_option",
+]
 
 WORKERS_HELP = (
     "Local worker processes [default: every core; at most the cores]; 1 runs serially in "
@@ -27,21 +35,31 @@ def executor_options(fn):
     fn = click.option("--scheduler", default=None, metavar="tcp://HOST:PORT", help=SCHEDULER_HELP)(
         fn
     )
-    return click.option("--workers", type=click.IntRange(min=1), default=None, help=WORKERS_HELP)(
-        fn
-    )
+    return click.option(
+        "--workers", type=click.IntRange(**bounds("--workers")), default=None, help=WORKERS_HELP
+    )(fn)
 
 
 def max_rows_option(what: str):
     """``--max-rows N``: the row limit of the trajectory files read (``what``: why it matters)."""
     return click.option(
         "--max-rows",
-        type=click.IntRange(min=2),
+        type=click.IntRange(**bounds("--max-rows")),
         default=None,
         metavar="N",
         help=f"Refuse trajectory files of more than N rows [default: 20,000, or the variable "
         f"ANMREHAB_MAX_ROWS]; {what}.",
     )
+
+
+def yes_option(fn):
+    """``--yes``: go ahead with work estimated to take hours."""
+    return click.option(
+        "--yes",
+        is_flag=True,
+        help=f"Go ahead even if the work is estimated to take more than {LONG_WORK_H:g} hour "
+        "(without it such work is refused, with the estimate, before it starts).",
+    )(fn)
 
 
 def force_option(fn):

@@ -6,7 +6,8 @@ from __future__ import annotations
 import click
 
 from anmrehab.cli.app import command
-from anmrehab.cli.options import executor_options, force_option, out_option
+from anmrehab.cli.options import executor_options, force_option, out_option, yes_option
+from anmrehab.schema.limits import bounds
 
 _OUT = "Run folder: tables, figures, report.md/html, manifest.json and runs/ (resumable)."
 _SEEDS = "Seeds 0..K-1 [default: 3; 2 at smoke scale]."
@@ -26,11 +27,12 @@ def reproduce_group() -> None:
     help="smoke: seconds (tests); quick: a few minutes, shortened cycles; paper: the paper's "
     "cycle counts.",
 )
-@click.option("--seeds", type=click.IntRange(min=1), default=None, help=_SEEDS)
+@click.option("--seeds", type=click.IntRange(**bounds("--seeds")), default=None, help=_SEEDS)
 @executor_options
 @out_option(_OUT)
 @click.option("--no-plot", is_flag=True, help="Skip the PNG figures.")
 @force_option
+@yes_option
 def reproduce_world_command():
     """Tables 3-11 (Artificial World) with several seeds; our numbers beside the paper's.
 
@@ -50,7 +52,7 @@ def reproduce_world_command():
     help="smoke: seconds (tests); quick: a few minutes; paper: 800-cycle runs and the full "
     "stopping rule.",
 )
-@click.option("--seeds", type=click.IntRange(min=1), default=None, help=_SEEDS)
+@click.option("--seeds", type=click.IntRange(**bounds("--seeds")), default=None, help=_SEEDS)
 @click.option(
     "--trsp",
     default=None,
@@ -70,6 +72,7 @@ def reproduce_world_command():
 @out_option(_OUT)
 @click.option("--no-plot", is_flag=True, help="Skip the PNG figures.")
 @force_option
+@yes_option
 def reproduce_toronto_command():
     """Tables 12-19 and 22-25 (Toronto) with several seeds; our numbers beside the paper's.
 

@@ -10,6 +10,7 @@ import click
 
 from anmrehab.cli.app import command
 from anmrehab.cli.options import force_option, normalised, out_option
+from anmrehab.schema.limits import bounds
 
 _RUN = "anmrehab.cli.run.trsp"
 _METRIC = click.Choice(["euclidean", "dtw"])
@@ -59,7 +60,7 @@ def trsp_info_command():
 @out_option("Folder to write data_new/, SYNTHETIC.json and demographics.csv into.")
 @click.option(
     "--seed",
-    type=click.IntRange(min=0),
+    type=click.IntRange(**bounds("--seed")),
     default=0,
     show_default=True,
     help="Seed of everything drawn; the same seed writes byte-identical files.",
@@ -102,7 +103,7 @@ def trsp_synth_command():
 @click.option(
     "--k",
     "k",
-    type=click.IntRange(min=1),
+    type=click.IntRange(**bounds("--k")),
     default=None,
     help="Force this cluster count (default: the best silhouette over 2–5).",
 )

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-import difflib
-import json
 import sys
 
 import click
@@ -15,48 +12,41 @@ from anmrehab.cli.run.progress import Display
 from anmrehab.errors import OptionError
 from anmrehab.folders import check_output, check_resume
 from anmrehab.learning import COMMAND, default_params, learn_run, resume_run
+from anmrehab.schema.values import apply_sets
+
+#: What --resume and --init take from the run or the checkpoint, so that these options,
+#: given with them, would be ignored: (option, parameter name).
+_FROM_RUN = (
+    ("--input", "input_path"),
+    ("--target", "target_path"),
+    ("--task", "kind"),
+    ("--seed", "seed"),
+    ("--out", "out"),
+    ("--init", "init"),
+    ("--set", "sets"),
+    ("--force", "force"),
+)
+_FROM_CHECKPOINT = (("--seed", "seed"), ("--set", "sets"))
 
 
-def _parse_sets(pairs: tuple[str, ...], base):
-    """``--set name=value`` overrides of ANMParams fields, parsed by the field's type."""
-    if not pairs:
-        return base
-    names = {f.name: f for f in dataclasses.fields(base)}
-    changes = {}
-    for pair in pairs:
-        key, sep, raw = pair.partition("=")
-        key = key.strip()
-        if not sep:
-            example = f"{key}={getattr(base, key)!r}" if key in names else "n_subnets=4"
-            raise OptionError(
-                f"--set {pair!r}: write NAME=VALUE, e.g. --set {example.replace(chr(39), '')}"
-            )
-        if key not in names:
-            close = difflib.get_close_matches(key, list(names), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else f"; known: {', '.join(names)}"
-            raise OptionError(f"--set {pair!r}: no parameter {key!r}{hint}")
-        default = getattr(base, key)
-        optional = "None" in str(names[key].type)
-        if default is None:
-            # an optional field left at None: read the value as its declared type
-            default = 0
-        try:
-            if optional and raw.strip().lower() in ("none", "null"):
-                value = None
-            elif isinstance(default, str):
-                value = raw
-            elif isinstance(default, tuple):
-                value = tuple(json.loads(raw if raw.startswith("[") else f"[{raw}]"))
-            elif isinstance(default, bool):
-                value = raw.lower() in ("1", "true", "yes")
-            else:
-                value = type(default)(raw)
-        except (ValueError, json.JSONDecodeError):
-            raise OptionError(
-                f"--set {pair!r}: {raw!r} is not a valid {type(default).__name__}"
-            ) from None
-        changes[key] = value
-    return base.replace(**changes)
+def _refuse_unused(ctx, init, resume) -> None:
+    """Refuse an option that --resume or --init would ignore (nothing is silently dropped)."""
+    if resume is None and init is None:
+        return
+    pairs, given, keeps = (
+        (_FROM_RUN, "--resume", "the run continues as it was started (its run.json)")
+        if resume is not None
+        else (_FROM_CHECKPOINT, "--init", "the learner continues with the checkpoint's "
+              "parameters and random stream")
+    )  # fmt: skip
+    source = click.core.ParameterSource.COMMANDLINE
+    unused = [opt for opt, name in pairs if ctx.get_parameter_source(name) == source]
+    if unused:
+        what = ", ".join(unused)
+        raise OptionError(
+            f"{what} cannot be used with {given}: {keeps}; leave out {what}, or start a new "
+            f"run without {given}"
+        )
 
 
 def _summary(res) -> str:
@@ -80,10 +70,23 @@ def _summary(res) -> str:
 
 
 def learn(
-    input_path, target_path, kind, cycles, seed, out, init, resume, sets, max_rows, no_plot, force
+    input_path,
+    target_path,
+    kind,
+    cycles,
+    seed,
+    out,
+    init,
+    resume,
+    sets,
+    max_rows,
+    no_plot,
+    force,
+    yes,
 ) -> None:
     ctx = click.get_current_context()
     cycles_given = ctx.get_parameter_source("cycles") == click.core.ParameterSource.COMMANDLINE
+    _refuse_unused(ctx, init, resume)
     if resume is None:
         missing = [
             n
@@ -92,7 +95,7 @@ def learn(
         ]
         if missing:
             raise click.UsageError(f"missing {', '.join(missing)} (or use --resume DIR)")
-        params = None if init is not None else _parse_sets(sets, default_params(kind))
+        params = None if init is not None else apply_sets(sets, default_params(kind))
         check_output(out, COMMAND, force=force)
     else:
         check_resume(resume, COMMAND)
@@ -126,6 +129,7 @@ def learn(
                 progress=on_cycle,
                 plot=not no_plot,
                 max_rows=max_rows,
+                go_ahead=yes,
             )
         else:
             res = learn_run(
@@ -141,6 +145,7 @@ def learn(
                 plot=not no_plot,
                 max_rows=max_rows,
                 force=force,
+                go_ahead=yes,
             )
     if res.status == "interrupted":
         click.echo(

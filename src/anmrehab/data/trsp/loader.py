@@ -37,6 +37,7 @@ from anmrehab.data.trsp.names import (
     parse_task,
 )
 from anmrehab.errors import DatasetError
+from anmrehab.schema.files import SyntheticMarker, parse_json
 
 __all__ = [
     "DATA_FOLDER",
@@ -164,9 +165,14 @@ def load_dataset(path, *, strict: bool = True) -> Dataset:
     info = None
     if marker is not None:
         try:
-            info = json.loads(marker.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as exc:
-            warn(f"{marker}: unreadable ({exc}); the data is still treated as synthetic")
+            if marker.stat().st_size > MAX_MARKER_BYTES:
+                raise ValueError(f"larger than {MAX_MARKER_BYTES // 1024} KiB")
+            data = marker.read_bytes()
+            parse_json(data, SyntheticMarker)
+            info = json.loads(data)
+        except (OSError, ValueError, RecursionError) as exc:
+            why = exc.strerror if isinstance(exc, OSError) else exc
+            warn(f"{marker}: unreadable ({why}); the data is still treated as synthetic")
             info = {}
     demo = container / DEMOGRAPHICS_FILE
     return Dataset(
@@ -177,6 +183,10 @@ def load_dataset(path, *, strict: bool = True) -> Dataset:
         synthetic_info=info,
         demographics_path=demo if demo.is_file() else None,
     )
+
+
+#: The largest SYNTHETIC.json read (the generator's is about 1 KiB).
+MAX_MARKER_BYTES = 1 << 20
 
 
 def _find_marker(subjects_dir: Path, container: Path) -> Path | None:

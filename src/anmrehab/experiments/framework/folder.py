@@ -9,7 +9,6 @@ other data is refused with the difference named; so is a ``runs/`` folder withou
 from __future__ import annotations
 
 import datetime as _dt
-import json
 import platform
 
 import numba
@@ -20,6 +19,7 @@ from anmrehab.errors import OptionError
 from anmrehab.experiments.framework.plan import RUNS, RunPlan
 from anmrehab.folders import check_output, make_output
 from anmrehab.resources import available_cores
+from anmrehab.schema.files import Manifest, read_json
 
 __all__ = ["MANIFEST", "begin", "finish", "machine", "open_folder"]
 
@@ -78,12 +78,12 @@ def open_folder(p: RunPlan, *, executor: str = "", force: bool = False, write: b
     now = _now()
     settings = p.settings()
     if path.is_file():
-        try:
-            old = json.loads(path.read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise OptionError(
-                f"{path}: unreadable manifest ({exc}); use a new --out folder"
-            ) from None
+        old = read_json(
+            path,
+            Manifest,
+            what="the manifest of an anmrehab reproduction",
+            fix="use a new --out folder",
+        ).model_dump()
         if old.get("settings") != settings:
             diffs = _diff(old.get("settings", {}), settings)
             raise OptionError(

@@ -16,6 +16,7 @@ from anmrehab.atomic import atomic_write_json
 from anmrehab.errors import OptionError
 from anmrehab.experiments.framework.chain import RECORD_FORMAT, execute
 from anmrehab.experiments.framework.spec import RunSpec
+from anmrehab.schema.files import RunRecord, parse_json
 
 __all__ = ["RunStore", "run_specs"]
 
@@ -48,12 +49,11 @@ class RunStore:
         if not p.is_file():
             return None
         try:
-            rec = json.loads(p.read_text())
-            if not isinstance(rec, dict):
-                raise ValueError("not a record")
-        except (OSError, UnicodeDecodeError, ValueError):
+            parse_json(p.read_bytes(), RunRecord)
+            rec = json.loads(p.read_text(encoding="utf-8"))
+        except (OSError, ValueError, RecursionError):
             self.unreadable.append(p)
-            return None  # unreadable (cut short, say): run it again
+            return None  # unreadable (cut short or damaged, say): run it again
         if (
             rec.get("format") != RECORD_FORMAT
             or rec.get("spec_digest") != spec.digest()

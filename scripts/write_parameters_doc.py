@@ -1,10 +1,11 @@
-"""Regenerate the parameter tables of the docs from the parameter dataclasses:
-docs/parameters.md from ANMParams, and the SynthParams table inside docs/trsp.md."""
+"""Regenerate the parameter tables of the docs from the schema: docs/parameters.md (the ANM's
+parameters, the learners' options, the command line's bounds, the environment variables and
+the files read back), and the SynthParams table inside docs/trsp.md."""
 
 from pathlib import Path
 
-from anmrehab.anm.params import params_markdown
 from anmrehab.data.trsp.synth import synth_params_markdown
+from anmrehab.schema.doc import params_markdown
 
 DOCS = Path(__file__).parents[1] / "docs"
 START, END = "<!-- synth-params:start -->\n", "<!-- synth-params:end -->"

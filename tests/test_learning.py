@@ -156,10 +156,10 @@ def test_cli_learn_prints_best_constant(tmp_path, files, capsys):
         (lambda d, i, t: ["--cycles", "0"], "--cycles"),
         (lambda d, i, t: ["--task", "arms"], "--task"),
         (lambda d, i, t: ["--set", "delta_mx=3"], "did you mean 'delta_max'"),
-        (lambda d, i, t: ["--set", "delta_max=x"], "not a valid int"),
+        (lambda d, i, t: ["--set", "delta_max=x"], "must be a whole number"),
         (lambda d, i, t: ["--init", str(i)], "not an .npz archive"),
-        (lambda d, i, t: ["--set", "refractory_site=-1"], "must be ≥ 0"),
-        (lambda d, i, t: ["--resume", str(d)], "no run.json"),
+        (lambda d, i, t: ["--set", "refractory_site=-1"], "must be in [0, 10000]"),
+        (lambda d, i, t: ["--resume", str(d)], "cannot be used with --resume"),
     ],
 )
 def test_cli_learn_bad_input_is_one_line_exit_2(tmp_path, files, capsys, mutate, match):
@@ -276,15 +276,3 @@ def test_cli_init_with_a_checkpoint_that_does_not_fit(tmp_path, files, capsys):
     )
     assert code == 2 and "this checkpoint is for another task" in err and "Traceback" not in err
     assert "use --task cartesian" in err and err.count("\n") == 1
-
-
-def test_set_reads_an_optional_field_and_none():
-    from anmrehab.anm.params import ANMParams
-    from anmrehab.cli.run.learn import _parse_sets
-
-    base = ANMParams()
-    assert _parse_sets(("reference_block=none",), base).reference_block is None
-    unset = base.replace(reference_block=None)
-    assert _parse_sets(("reference_block=8",), unset).reference_block == 8
-    p = _parse_sets(("skip_repeats=0", "decode=index", "p_neuron_mutation=0.4"), base)
-    assert (p.skip_repeats, p.decode, p.p_neuron_mutation) == (False, "index", 0.4)

@@ -196,25 +196,33 @@ def check_fires(anm: ANM) -> None:
         )
 
 
-def _estimate(anm: ANM, left: int, *, go_ahead: bool, what: str) -> tuple[int, float]:
-    """Run the first cycles for :data:`CALIBRATION_S` (at least one, at most ``left``), and
-    refuse (:func:`anmrehab.resources.check_time`) if the rest would take hours; return the
-    cycles run and their seconds. They are cycles of the run itself: the history is the same
-    either way."""
-    t0 = time.perf_counter()
-    n = 0
-    while n < left and (n == 0 or time.perf_counter() - t0 < CALIBRATION_S):
-        anm.step()
-        n += 1
-    per_cycle = (time.perf_counter() - t0) / n
-    check_time(
-        per_cycle * (left - n),
-        what=what,
-        basis=f"{per_cycle * 1e3:,.2f} ms a cycle, measured on the first {n:,}",
-        fix="lower --cycles",
-        go_ahead=go_ahead,
-    )
-    return n, time.perf_counter() - t0
+#: Cycles after which the time estimate is made, if :data:`CALIBRATION_S` has not passed.
+CALIBRATION_CYCLES = 50
+
+
+class _Estimate:
+    """The time estimate of a run (:func:`anmrehab.resources.check_time`), made once on its
+    first cycles, before anything is written: after :data:`CALIBRATION_S` seconds or
+    :data:`CALIBRATION_CYCLES` cycles, or before the first write, whichever comes first."""
+
+    def __init__(self, what: str, go_ahead: bool):
+        self.what, self.go_ahead, self.done = what, go_ahead, go_ahead
+
+    def due(self, elapsed: float, cycles: int) -> bool:
+        return not self.done and (elapsed >= CALIBRATION_S or cycles >= CALIBRATION_CYCLES)
+
+    def check(self, elapsed: float, cycles: int, left: int) -> None:
+        if self.done or cycles < 1:
+            return
+        self.done = True
+        per_cycle = elapsed / cycles
+        check_time(
+            per_cycle * left,
+            what=self.what,
+            basis=f"{per_cycle * 1e3:,.2f} ms a cycle, measured on the first {cycles:,}",
+            fix="lower --cycles",
+            go_ahead=self.go_ahead,
+        )
 
 
 def _finite(x):
@@ -268,8 +276,6 @@ def learn_run(
         anm = ANM(task, params or default_params(kind), seed=seed)
     check_fires(anm)
     carry = anm.state.carry_over[-1][1] if anm.state.carry_over else None
-    start_cycle = int(anm.state.cycle)
-    first, first_s = _estimate(anm, cycles, go_ahead=go_ahead, what=f"learning {cycles:,} cycles")
     meta = {
         "anmrehab_version": __version__,
         "status": "running",
@@ -281,21 +287,21 @@ def learn_run(
         "seed": None if init is not None else seed,  # a transfer continues the saved stream
         "init": None if init is None else str(Path(init).resolve()),
         "cycles": int(cycles),
-        "cycles_done": first,
-        "start_cycle": start_cycle,
+        "cycles_done": 0,
+        "start_cycle": int(anm.state.cycle),
         "params": anm.params.to_dict(),
         "params_digest": anm.params.digest(),
         "best_constant_dtw": float(task.best_constant_dtw()),
         "carry_over_dtw": _finite(carry),
-        "wall_time_s": first_s,
+        "wall_time_s": 0.0,
         "machine": {
             "python": platform.python_version(),
             "platform": platform.platform(),
             "processor": platform.machine(),
         },
     }
-    make_output(out)
-    return _drive(anm, out, meta, progress, checkpoint_every, plot)
+    estimate = _Estimate(f"learning {cycles:,} cycles", go_ahead)
+    return _drive(anm, out, meta, progress, checkpoint_every, plot, estimate, make_output)
 
 
 def resume_run(
@@ -340,26 +346,43 @@ def resume_run(
     if anm.state.cycle - meta["start_cycle"] != meta["cycles_done"]:
         meta["cycles_done"] = anm.state.cycle - meta["start_cycle"]
     left = meta["cycles"] - meta["cycles_done"]
-    if left > 0:
-        n, seconds = _estimate(anm, left, go_ahead=go_ahead, what=f"the {left:,} cycles left")
-        meta["cycles_done"] += n
-        meta["wall_time_s"] += seconds
-    return _drive(anm, out, meta, progress, checkpoint_every, plot)
+    estimate = _Estimate(f"the {left:,} cycles left", go_ahead)
+    return _drive(anm, out, meta, progress, checkpoint_every, plot, estimate)
 
 
 def _drive(
-    anm: ANM, out: Path, meta: dict, progress, checkpoint_every: int, plot: bool
+    anm: ANM,
+    out: Path,
+    meta: dict,
+    progress,
+    checkpoint_every: int,
+    plot: bool,
+    estimate: _Estimate,
+    make_folder: Callable[[Path], object] | None = None,
 ) -> RunResult:
+    """Run the cycles left, checkpointing; the folder is made (``make_folder``) only at the
+    first write, after the time estimate, so that a run refused by it leaves nothing."""
     total = meta["cycles"]
     done = start = meta["cycles_done"]
     wall0 = meta["wall_time_s"]
     t0 = time.perf_counter()
     status = "done"
+
+    def write(**kw) -> None:
+        nonlocal make_folder
+        estimate.check(time.perf_counter() - t0, done - start, total - done)
+        if make_folder is not None:
+            make_folder(out)
+            make_folder = None
+        _write_outputs(out, anm, meta, **kw)
+
     with _DeferredInterrupt() as intr:
         while done < total:
             anm.step()
             done += 1
             elapsed = time.perf_counter() - t0
+            if estimate.due(elapsed, done - start):
+                estimate.check(elapsed, done - start, total - done)
             if progress is not None:
                 progress(
                     done,
@@ -372,7 +395,7 @@ def _drive(
                 break
             if checkpoint_every and done % checkpoint_every == 0 and done < total:
                 meta.update(cycles_done=done, wall_time_s=wall0 + elapsed)
-                _write_outputs(out, anm, meta, plot=False)
+                write(plot=False)
     elapsed = time.perf_counter() - t0
     hist = anm.state.history_fitness
     first = hist[meta["start_cycle"]] if len(hist) > meta["start_cycle"] else math.nan
@@ -389,7 +412,9 @@ def _drive(
         meta["final_over_best_constant"] = (
             final / meta["best_constant_dtw"] if meta["best_constant_dtw"] > 0 else None
         )
-    _write_outputs(out, anm, meta, plot=plot)
+    if status == "interrupted":
+        estimate.done = True  # an interrupted run is saved, however long the rest would take
+    write(plot=plot)
     return RunResult(
         out,
         status,

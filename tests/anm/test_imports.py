@@ -7,7 +7,15 @@ import sys
 from tests.test_imports import PACKAGE, imports, modules
 
 #: Everything ``anm/`` may import, beyond the standard library.
-ANM_ALLOWED = ("numpy", "numba", "anmrehab.errors", "anmrehab.atomic", "anmrehab.anm")
+ANM_ALLOWED = (
+    "numpy",
+    "numba",
+    "pydantic",
+    "anmrehab.errors",
+    "anmrehab.atomic",
+    "anmrehab.schema.base",
+    "anmrehab.anm",
+)
 
 
 def _allowed(mod: str) -> bool:

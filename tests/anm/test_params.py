@@ -4,8 +4,9 @@ from pathlib import Path
 
 import pytest
 
-from anmrehab.anm.params import ANMParams, params_markdown
+from anmrehab.anm.params import ANMParams
 from anmrehab.errors import OptionError
+from anmrehab.schema.doc import params_markdown
 
 DOC = Path(__file__).parents[2] / "docs" / "parameters.md"
 

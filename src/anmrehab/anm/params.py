@@ -19,11 +19,11 @@ import dataclasses
 import hashlib
 import json
 import math
-from dataclasses import field, fields
+from dataclasses import fields
 from typing import Literal
 
 from anmrehab.errors import OptionError
-from anmrehab.schema.base import Count, Real, show, validated
+from anmrehab.schema.base import Count, Real, Under, option, show, validated
 
 __all__ = ["LEGACY", "ANMParams", "random_neuron_chance"]
 
@@ -43,12 +43,12 @@ LEGACY = {
 }
 
 
-def _p(default, source: str, doc: str, **kw):
-    return field(default=default, metadata={"source": source, "doc": doc, **kw})
+def _p(default, source: str, doc: str):
+    return option(default, doc, source=source)
 
 
 #: A chance that must stay below 1.
-BelowOne = Real[0, 1, "[)"]
+BelowOne = Under[0, 1]
 Delay = Count[1, 64]
 Energy = Count[0, 1000]
 Threshold = Count[1, 1000]

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import dataclass, field
 
 from anmrehab.anm import ANM, ANMParams
 from anmrehab.baselines.base import (
@@ -34,6 +33,7 @@ from anmrehab.baselines.base import (
     finish,
     register,
 )
+from anmrehab.schema.base import option, validated
 
 __all__ = ["STALL_CYCLES", "ANMLearner", "params_for"]
 
@@ -57,11 +57,11 @@ def cycle_cost(anm: ANM) -> int:
 
 
 @register("anm")
-@dataclass(frozen=True)
+@validated(label="anm")
 class ANMLearner:
     """The artificial neuromolecular system (docs/model.md), counted in fitness evaluations."""
 
-    params: ANMParams = field(default_factory=ANMParams)
+    params: ANMParams = option(doc="The ANM's parameters.", factory=ANMParams)
 
     kind = LEARNER
 

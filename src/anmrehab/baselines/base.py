@@ -24,6 +24,7 @@ does. They make one evaluation and ignore warm starts (``kind == "bound"``).
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import time
@@ -304,4 +305,13 @@ def make_learner(name: str, **options) -> Learner:
         raise OptionError(
             f"unknown learner {name!r}{hint} (learners: {', '.join(REGISTRY)})"
         ) from None
+    known = [f.name for f in dataclasses.fields(cls)] if dataclasses.is_dataclass(cls) else []
+    unknown = sorted(set(options) - set(known))
+    if unknown:
+        close = difflib.get_close_matches(unknown[0], known, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise OptionError(
+            f"learner {name!r} has no option {unknown[0]!r}{hint} (its options: "
+            f"{', '.join(known) or 'none'})"
+        )
     return cls(**options)

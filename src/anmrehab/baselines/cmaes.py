@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import contextlib
 import warnings
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -41,11 +40,15 @@ from anmrehab.baselines.base import (
 )
 from anmrehab.baselines.controls import (
     DEFAULT_CONTROLS,
-    check_controls,
+    Controls,
     decode_controls,
     interpolation_matrix,
 )
-from anmrehab.errors import MissingExtraError, OptionError
+from anmrehab.errors import MissingExtraError
+from anmrehab.schema.base import Above, Count, Real, option, validated
+
+#: A step size of CMA-ES, in normalised coordinates: in (0, 1].
+Sigma = Above[0, 1]
 
 __all__ = ["CMAES", "isolated_global_rng", "require_cma"]
 
@@ -95,27 +98,17 @@ def isolated_global_rng(holder: _GlobalState):
 
 
 @register("cmaes")
-@dataclass(frozen=True)
+@validated(label="cmaes")
 class CMAES:
     """CMA-ES on control points (see the module docstring)."""
 
-    n_controls: int = DEFAULT_CONTROLS
-    sigma0: float = 0.3
-    sigma0_warm: float = 0.1
-    x0: float = 0.5
-    popsize: int | None = None
+    n_controls: Controls = option(DEFAULT_CONTROLS, "Control points per output group.")
+    sigma0: Sigma = option(0.3, "Initial step size from scratch (normalised coordinates).")
+    sigma0_warm: Sigma = option(0.1, "Initial step size of a warm start.")
+    x0: Real[0, 1] = option(0.5, "Initial mean of every control point from scratch.")
+    popsize: Count[2, 10_000] | None = option(None, "Population size; None: pycma's default.")
 
     kind = LEARNER
-
-    def __post_init__(self):
-        check_controls(self.n_controls)
-        for name in ("sigma0", "sigma0_warm"):
-            if not 0 < getattr(self, name) <= 1:
-                raise OptionError(f"cmaes: {name} must be in (0, 1], got {getattr(self, name)!r}")
-        if not 0 <= self.x0 <= 1:
-            raise OptionError(f"cmaes: x0 must be in [0, 1], got {self.x0!r}")
-        if self.popsize is not None and self.popsize < 2:
-            raise OptionError(f"cmaes: popsize must be ≥ 2, got {self.popsize!r}")
 
     def run(self, task, budget, rng, *, start: History | None = None) -> History:
         check_run_args(self, task, budget, rng, start)

@@ -17,19 +17,26 @@ from __future__ import annotations
 import numpy as np
 
 from anmrehab.anm.decoding import interpolation_matrix as anm_interpolation_matrix
-from anmrehab.errors import OptionError
+from anmrehab.schema.base import Count, check_value
 
-__all__ = ["DEFAULT_CONTROLS", "check_controls", "decode_controls", "interpolation_matrix"]
+__all__ = [
+    "DEFAULT_CONTROLS",
+    "Controls",
+    "check_controls",
+    "decode_controls",
+    "interpolation_matrix",
+]
 
 #: Control points per output group [default]: 8, as many as the ANM has neurons per group on
 #: the arm (32 neurons / 4 motors), so the GA's genes and the ANM's neurons are equally many.
 DEFAULT_CONTROLS = 8
+#: Control points per output group: at least 2 (a line), at most 1000.
+Controls = Count[2, 1000]
 
 
 def check_controls(k) -> int:
-    if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 2:
-        raise OptionError(f"n_controls must be an integer ≥ 2 (points per group), got {k!r}")
-    return int(k)
+    """``k`` checked as a count of control points (:data:`Controls`)."""
+    return check_value(Controls, k, "n_controls")
 
 
 def interpolation_matrix(n_controls: int, n_out: int) -> np.ndarray:

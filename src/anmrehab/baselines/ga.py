@@ -41,9 +41,11 @@ carries on, as the ANM's cycle counter does.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Annotated
 
 import numpy as np
+from pydantic import Field
 
 from anmrehab.anm import ANMParams
 from anmrehab.baselines.base import (
@@ -57,11 +59,11 @@ from anmrehab.baselines.base import (
 )
 from anmrehab.baselines.controls import (
     DEFAULT_CONTROLS,
-    check_controls,
+    Controls,
     decode_controls,
     interpolation_matrix,
 )
-from anmrehab.errors import OptionError
+from anmrehab.schema.base import Above, Real, option, validated
 
 __all__ = ["GAState", "GeneticAlgorithm"]
 
@@ -69,6 +71,8 @@ __all__ = ["GAState", "GeneticAlgorithm"]
 #: from fine to coarse, as the ANM's four classes range from a single MAP toggle to moving a
 #: readin enzyme.
 DEFAULT_STEPS = (0.02, 0.05, 0.15, 0.4)
+#: One to 16 step sizes, each in (0, 10].
+Steps = Annotated[tuple[Above[0, 10], ...], Field(min_length=1, max_length=16)]
 
 
 @dataclass(frozen=True)
@@ -82,25 +86,20 @@ class GAState:
 
 
 @register("ga")
-@dataclass(frozen=True)
+@validated(label="ga")
 class GeneticAlgorithm:
     """The ANM's evolutionary loop on control points (see the module docstring)."""
 
-    #: The population size comes from here (``n_subnets``).
-    params: ANMParams = field(default_factory=ANMParams)
-    n_controls: int = DEFAULT_CONTROLS
-    #: Chance each control point of a mutated copy is mutated (see the module docstring).
-    p_gene: float = 0.4
-    steps: tuple[float, ...] = DEFAULT_STEPS
+    params: ANMParams = option(
+        doc="The ANM's parameters; the population size is n_subnets.", factory=ANMParams
+    )
+    n_controls: Controls = option(DEFAULT_CONTROLS, "Control points per output group.")
+    p_gene: Real[0, 1] = option(0.4, "Chance each control point of a mutated copy is mutated.")
+    steps: Steps = option(
+        DEFAULT_STEPS, "σ of the mutation classes, in units of each group's output range."
+    )
 
     kind = LEARNER
-
-    def __post_init__(self):
-        check_controls(self.n_controls)
-        if not 0.0 <= self.p_gene <= 1.0:
-            raise OptionError(f"ga: p_gene must be in [0, 1], got {self.p_gene!r}")
-        if len(self.steps) < 1 or any(not s > 0 for s in self.steps):
-            raise OptionError(f"ga: steps must be one or more σ > 0, got {self.steps!r}")
 
     def run(self, task, budget, rng, *, start: History | None = None) -> History:
         check_run_args(self, task, budget, rng, start)

@@ -25,7 +25,6 @@ is accepted and ignored, since the answer depends on the target alone.
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -44,6 +43,7 @@ from anmrehab.baselines.base import (
     unwrap,
 )
 from anmrehab.errors import OptionError
+from anmrehab.schema.base import Above, Count, option, validated
 from anmrehab.tasks import ArmTask
 
 __all__ = ["InverseKinematics", "solve_arm"]
@@ -119,21 +119,19 @@ def _is_arm(task) -> bool:
 
 
 @register("ik")
-@dataclass(frozen=True)
+@validated(label="ik")
 class InverseKinematics:
     """The per-point inverse kinematics bound (see the module docstring)."""
 
-    #: A point is reached when the fingertip is within this distance, m.
-    tol: float = 1e-6
-    #: Function evaluations of one least-squares solve (forward kinematics, not fitness).
-    max_nfev: int = 400
+    tol: Above[0, 1] = option(
+        1e-6, "A point is reached when the fingertip is within this distance, m."
+    )
+    max_nfev: Count[1, 1_000_000] = option(
+        400, "Function evaluations of one least-squares solve (kinematics, not fitness)."
+    )
 
     kind = BOUND
     name = "ik"
-
-    def __post_init__(self):
-        if not self.tol > 0:
-            raise OptionError(f"ik: tol must be > 0 m, got {self.tol!r}")
 
     def run(self, task, budget, rng, *, start: History | None = None) -> History:
         check_run_args(self, task, budget, rng, start)

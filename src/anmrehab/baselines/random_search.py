@@ -13,7 +13,6 @@ evaluated on the new task (the carry-over), and stays the one to beat.
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,6 +27,7 @@ from anmrehab.baselines.base import (
     finish,
     register,
 )
+from anmrehab.schema.base import option, validated
 
 __all__ = ["RandomSearch"]
 
@@ -51,11 +51,11 @@ def _one_subnet_state(genome, raster, lines, fitness, rng) -> ANMState:
 
 
 @register("random")
-@dataclass(frozen=True)
+@validated(label="random")
 class RandomSearch:
     """Random ANM subnets under the same budget (see the module docstring)."""
 
-    params: ANMParams = field(default_factory=ANMParams)
+    params: ANMParams = option(doc="The ANM's parameters.", factory=ANMParams)
 
     kind = LEARNER
 

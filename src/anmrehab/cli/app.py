@@ -3,6 +3,12 @@
 Every command answers bad input (a wrong path, a malformed CSV, an out-of-range option) with
 one line on stderr, ``anmrehab: error: ...``, and exit status 2, never a traceback.
 
+**One line means one line.** Warnings, banners and other notices (:func:`notice`) are held
+until the command's checks are over, that is until its progress display starts or it ends;
+a refusal drops them, so that its line is the only one. The environment variables are
+checked before a command's body is imported (:func:`anmrehab.schema.env.check_environment`),
+each problem one such notice.
+
 **Lazy loading.** The group maps each command name to the ``module:attribute`` of its
 options (:data:`COMMANDS`) and imports that module only when the command is asked for
 (click's documented "LazyGroup" pattern). An options module imports click and nothing
@@ -25,7 +31,17 @@ import click
 from anmrehab import __version__
 from anmrehab.errors import AnmRehabError
 
-__all__ = ["COMMANDS", "LazyGroup", "cli", "command", "fail", "load", "main"]
+__all__ = [
+    "COMMANDS",
+    "NOTICES",
+    "LazyGroup",
+    "cli",
+    "command",
+    "fail",
+    "load",
+    "main",
+    "notice",
+]
 
 #: The commands, in ``--help`` order: name → ``module:attribute`` of the click command.
 COMMANDS = {
@@ -37,6 +53,50 @@ COMMANDS = {
     "trsp": "anmrehab.cli.trsp:trsp_group",
     "dtw": "anmrehab.cli.dtw:dtw_command",
 }
+
+
+#: What checks the environment variables before a command's body is imported.
+ENV_CHECK = "anmrehab.schema.env:check_environment"
+
+
+class Notices:
+    """Lines for people besides the result (warnings, banners), held while :attr:`holding`
+    (the command's checks are running) and shown by :meth:`release`; see the module
+    docstring."""
+
+    def __init__(self):
+        self.held: list = []
+        self.holding = True
+
+    def add(self, show) -> None:
+        """Show (``show()``) now, or when released."""
+        if self.holding:
+            self.held.append(show)
+        else:
+            show()
+
+    def release(self) -> None:
+        """The checks are over: show what is held, and from now on show at once."""
+        self.holding = False
+        held, self.held = self.held, []
+        for show in held:
+            show()
+
+    def reset(self) -> None:
+        """A new command starts (or a refusal drops what is held)."""
+        self.held, self.holding = [], True
+
+
+NOTICES = Notices()
+
+
+def notice(text: str, console=None, *, markup: bool = False) -> None:
+    """A line for people on stderr (``anmrehab: <text>``; with ``console``, rich markup
+    printed as it is), held until the checks are over (:class:`Notices`)."""
+    if console is None:
+        NOTICES.add(lambda: click.echo(f"anmrehab: {text}", err=True))
+    else:
+        NOTICES.add(lambda: console.print(text, soft_wrap=True, markup=markup, highlight=False))
 
 
 def load(target: str):
@@ -84,6 +144,8 @@ def command(name: str, run: str, *, group: click.Group | None = None, **attrs):
 
         @functools.wraps(f)
         def callback(**kwargs):
+            for line in load(ENV_CHECK)():
+                notice(f"warning: {line}")
             return load(run)(**kwargs)
 
         cmd.callback = callback
@@ -105,13 +167,18 @@ def cli() -> None:
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
-    click.echo(f"anmrehab: warning: {message}", err=True)
+    notice(f"warning: {one_line(str(message))}")
+
+
+def one_line(message: str) -> str:
+    """``message`` on one line."""
+    return " ".join(part.strip() for part in str(message).splitlines() if part.strip())
 
 
 def fail(message: str) -> None:
-    """Print one clear line on stderr and exit with status 2."""
-    one_line = " ".join(part.strip() for part in str(message).splitlines() if part.strip())
-    click.echo(f"anmrehab: error: {one_line}", err=True)
+    """Print one clear line on stderr and exit with status 2 (held notices are dropped)."""
+    NOTICES.reset()
+    click.echo(f"anmrehab: error: {one_line(message)}", err=True)
     sys.exit(2)
 
 
@@ -139,12 +206,12 @@ def _own_signals() -> dict:
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI, turning every known error into one stderr line and exit 2."""
     warnings.showwarning = _show_warning
+    NOTICES.reset()
     old = _own_signals()
     try:
         rv = cli.main(args=argv, prog_name="anmrehab", standalone_mode=False)
     except click.exceptions.Abort:
-        click.echo("anmrehab: interrupted", err=True)
-        sys.exit(130)
+        _interrupted()
     except click.UsageError as exc:
         hint = ""
         if exc.ctx is not None:
@@ -155,10 +222,16 @@ def main(argv: list[str] | None = None) -> None:
     except AnmRehabError as exc:
         fail(str(exc))
     except KeyboardInterrupt:
-        click.echo("anmrehab: interrupted", err=True)
-        sys.exit(130)
+        _interrupted()
     finally:
         for signum, handler in old.items():
             signal.signal(signum, handler)
+    NOTICES.release()
     if isinstance(rv, int) and rv != 0:
         sys.exit(rv)
+
+
+def _interrupted() -> None:
+    NOTICES.release()
+    click.echo("anmrehab: interrupted", err=True)
+    sys.exit(130)

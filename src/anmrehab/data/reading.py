@@ -28,7 +28,8 @@ import re
 import stat
 from pathlib import Path
 
-from anmrehab.errors import OptionError
+from anmrehab.schema.env import VARIABLES
+from anmrehab.schema.env import value as env_value
 
 __all__ = [
     "BYTES_PER_ROW",
@@ -41,9 +42,9 @@ __all__ = [
 ]
 
 #: Default largest number of data rows of a trajectory CSV.
-MAX_ROWS = 20_000
+MAX_ROWS = VARIABLES["ANMREHAB_MAX_ROWS"].default
 #: Default largest number of frames of one TRSP trial (25 rows each).
-MAX_FRAMES = 20_000
+MAX_FRAMES = VARIABLES["ANMREHAB_MAX_FRAMES"].default
 #: Bytes a row may take on average before a file counts as too large to read.
 BYTES_PER_ROW = 256
 
@@ -51,27 +52,14 @@ _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", r
 _NOT_FINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.ASCII | re.IGNORECASE)
 
 
-def _limit(variable: str, default: int) -> int:
-    raw = os.environ.get(variable, "").strip()
-    if not raw:
-        return default
-    try:
-        value = int(raw.replace(",", ""))
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise OptionError(f"{variable}={raw!r}: give a whole number ≥ 1 (the default is {default})")
-    return value
-
-
 def max_rows() -> int:
     """The row limit of trajectory CSVs: ``ANMREHAB_MAX_ROWS``, else :data:`MAX_ROWS`."""
-    return _limit("ANMREHAB_MAX_ROWS", MAX_ROWS)
+    return int(env_value("ANMREHAB_MAX_ROWS"))
 
 
 def max_frames() -> int:
     """The frame limit of TRSP trials: ``ANMREHAB_MAX_FRAMES``, else :data:`MAX_FRAMES`."""
-    return _limit("ANMREHAB_MAX_FRAMES", MAX_FRAMES)
+    return int(env_value("ANMREHAB_MAX_FRAMES"))
 
 
 def parse_number(cell: str) -> float:

@@ -6,7 +6,7 @@ A settings class is declared once, its bounds beside each field::
     @validated
     class Settings:
         grid: Count[2, 32] = 8           # a whole number in [2, 32]
-        p_map: Real[0, 1] = 0.2          # a finite number in [0, 1]
+        p_map: Real[0, 1] = 0.2          # a finite number in [0, 1] (Above, Under: open ends)
         decode: Literal["a", "b"] = "a"  # one of these
         delays: tuple[Count[1, 64], Count[1, 64]] = (2, 1)
 
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import json
 import types
 import typing
 from typing import Annotated, Any, Literal, Union
@@ -33,6 +34,7 @@ from typing import Annotated, Any, Literal, Union
 import annotated_types as at
 import numpy as np
 from pydantic import (
+    BaseModel,
     BeforeValidator,
     ConfigDict,
     Field,
@@ -46,9 +48,11 @@ from anmrehab.errors import OptionError
 
 __all__ = [
     "STRICT",
+    "Above",
     "Count",
     "Real",
     "Text",
+    "Under",
     "adapter",
     "allowed",
     "bounds_of",
@@ -58,6 +62,8 @@ __all__ = [
     "field_types",
     "is_validated",
     "message",
+    "near_miss",
+    "option",
     "optional",
     "show",
     "unwrap",
@@ -84,18 +90,35 @@ class Count:
         return Annotated[int, _SCALAR, Field(ge=lo, le=hi)]
 
 
-class Real:
-    """``Real[lo, hi]``: a finite number in ``[lo, hi]``; ``Real[lo, hi, "(]"]`` (or ``"[)"``,
-    ``"()"``) leaves an end open. A whole number is taken as the same number."""
+def _real(lo, hi, ends: str):
+    kw = {}
+    if lo is not None:
+        kw["gt" if ends[0] == "(" else "ge"] = lo
+    if hi is not None:
+        kw["lt" if ends[1] == ")" else "le"] = hi
+    return Annotated[float, _SCALAR, Field(**kw)]
 
-    def __class_getitem__(cls, spec):
-        lo, hi, ends = (*spec, "[]") if len(spec) == 2 else spec
-        kw = {}
-        if lo is not None:
-            kw["gt" if ends[0] == "(" else "ge"] = lo
-        if hi is not None:
-            kw["lt" if ends[1] == ")" else "le"] = hi
-        return Annotated[float, _SCALAR, Field(**kw)]
+
+class Real:
+    """``Real[lo, hi]``: a finite number in ``[lo, hi]`` (None: no bound on that side). A whole
+    number is taken as the same number."""
+
+    def __class_getitem__(cls, bounds):
+        return _real(*bounds, "[]")
+
+
+class Above:
+    """``Above[lo, hi]``: a finite number in ``(lo, hi]``."""
+
+    def __class_getitem__(cls, bounds):
+        return _real(*bounds, "(]")
+
+
+class Under:
+    """``Under[lo, hi]``: a finite number in ``[lo, hi)``."""
+
+    def __class_getitem__(cls, bounds):
+        return _real(*bounds, "[)")
 
 
 class Text:
@@ -170,6 +193,15 @@ def validated(cls=None, *, label: str | None = None, eq: bool = True):
     return wrap if cls is None else wrap(cls)
 
 
+def option(default=dataclasses.MISSING, doc: str = "", *, factory=None, **meta):
+    """A field of a validated dataclass with its meaning (``doc``, for the generated docs);
+    ``factory`` makes a default per instance (``dataclasses.field(default_factory=…)``)."""
+    metadata = {"doc": doc, **meta}
+    if factory is not None:
+        return dataclasses.field(default_factory=factory, metadata=metadata)
+    return dataclasses.field(default=default, metadata=metadata)
+
+
 # ----------------------------------------------------------------------------- single values
 _ADAPTERS: dict[Any, TypeAdapter] = {}
 
@@ -235,25 +267,45 @@ def choices_of(annotation) -> tuple | None:
 
 
 def _num(v) -> str:
-    """A bound as people read it: 10^6, 2^63 - 1, 20,000, 0.5."""
+    """A bound as people read it: 10^6, 2^63 - 1, 20000, 0.5."""
     if isinstance(v, int) and not isinstance(v, bool) and abs(v) >= 10**5:
         k = len(str(v)) - 1
         if v == 10**k:
             return f"10^{k}"
         if (v + 1) & v == 0:
             return f"2^{(v + 1).bit_length() - 1} - 1"
-        return f"{v:,}"
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
 def _range(lo, hi, ends: str, whole: bool) -> str:
     if lo is not None and hi is not None:
-        return f"{ends[0]}{_num(lo)}, {_num(hi)}{ends[1]}"
+        return f"in {ends[0]}{_num(lo)}, {_num(hi)}{ends[1]}"
     if lo is not None:
         return f"{'>' if ends[0] == '(' else '≥'} {_num(lo)}"
     if hi is not None:
         return f"{'<' if ends[1] == ')' else '≤'} {_num(hi)}"
-    return "any whole number" if whole else "any finite number"
+    return ""
+
+
+def _lengths(meta) -> tuple:
+    lo = hi = None
+    for m in meta:
+        for c in getattr(m, "metadata", [m]):
+            if isinstance(c, at.MinLen):
+                lo = c.min_length
+            elif isinstance(c, at.MaxLen):
+                hi = c.max_length
+    return lo, hi
+
+
+def _count_words(lo, hi) -> str:
+    if lo is not None and hi is not None:
+        return f"{_num(lo)} to {_num(hi)} values" if lo != hi else f"{_num(lo)} values"
+    if hi is not None:
+        return f"at most {_num(hi)} values"
+    if lo is not None:
+        return f"at least {_num(lo)} values"
+    return "values"
 
 
 def allowed(annotation) -> str:
@@ -261,26 +313,36 @@ def allowed(annotation) -> str:
     inner, nullable = optional(annotation)
     base, meta = unwrap(inner)
     prefix = "None, or " if nullable else ""
-    if typing.get_origin(base) is Literal:
-        return prefix + ", ".join(repr(c) for c in typing.get_args(base))
+    origin, args = typing.get_origin(base), typing.get_args(base)
+    if origin is Literal:
+        return prefix + ", ".join(repr(c) for c in args)
     if base is bool:
         return prefix + "true or false"
     if base in (int, float):
         lo, hi, ends = bounds_of(inner)
         kind = "whole number" if base is int else "number"
-        return f"{prefix}{kind} in {_range(lo, hi, ends, base is int)}"
-    if typing.get_origin(base) is tuple:
-        args = typing.get_args(base)
+        bound = _range(lo, hi, ends, base is int)
+        return f"{prefix}{'a ' if not prefix else ''}{kind}{' ' + bound if bound else ''}"
+    if origin is tuple:
         if len(args) == 2 and args[1] is Ellipsis:
-            return f"{prefix}a list, each {allowed(args[0])}"
+            return f"{prefix}{_count_words(*_lengths(meta))}, each {allowed(args[0])}"
         if len(set(map(repr, args))) == 1:
-            return f"{prefix}{len(args)} values, each a {allowed(args[0])}"
+            return f"{prefix}{len(args)} values, each {allowed(args[0])}"
         return prefix + "(" + "; ".join(allowed(a) for a in args) + ")"
+    if origin is list:
+        return f"{prefix}a list of {_count_words(*_lengths(meta))}, each {allowed(args[0])}"
+    if origin is dict:
+        value = args[1] if len(args) == 2 else Any
+        of = "" if value is Any else f" of {allowed(value)}"
+        _, hi = _lengths(meta)
+        return f"{prefix}a JSON object{of}" + (f" (at most {_num(hi)} keys)" if hi else "")
     if base is str:
-        n = next((m.max_length for m in meta if getattr(m, "max_length", None)), None)
-        return prefix + (f"text of at most {n:,} characters" if n else "text")
-    if is_validated(base):
-        return prefix + base.__name__
+        _, n = _lengths(meta)
+        return prefix + (f"text of at most {_num(n)} characters" if n else "text")
+    if base is Any:
+        return prefix + "any JSON value"
+    if isinstance(base, type) and issubclass(base, BaseModel):
+        return prefix + "an object (" + ", ".join(base.model_fields) + ")"
     return prefix + getattr(base, "__name__", str(base))
 
 
@@ -307,8 +369,6 @@ def show(v, width: int = 48) -> str:
 
 def _json_like(v) -> str:
     try:
-        import json
-
         return json.dumps(v, default=str)[:200]
     except (TypeError, ValueError, RecursionError):
         return type(v).__name__
@@ -353,9 +413,7 @@ def describe_error(err: dict, annotation=None, names=()) -> str:
             hi = ctx.get("le", ctx.get("lt"))
             ends = ("(" if "gt" in ctx else "[") + (")" if "lt" in ctx else "]")
         whole = isinstance(lo if lo is not None else hi, int)
-        return f"must be {'in ' if lo is not None and hi is not None else ''}" + _range(
-            lo, hi, ends, whole
-        )
+        return "must be " + _range(lo, hi, ends, whole)
     if t in ("int_type", "int_parsing", "int_from_float"):
         return "must be a whole number"
     if t in ("float_type", "float_parsing"):
@@ -391,7 +449,7 @@ def describe_error(err: dict, annotation=None, names=()) -> str:
     if t == "none_required":
         return "must be null"
     if t == "is_instance_of":
-        return f"must be a {ctx.get('class', 'value of its type')}"
+        return f"must be of type {ctx.get('class', 'its type')}"
     if t == "json_invalid":
         return f"is not valid JSON ({ctx.get('error', 'malformed')})"
     if t == "recursion_loop":
@@ -400,7 +458,7 @@ def describe_error(err: dict, annotation=None, names=()) -> str:
     return msg[:1].lower() + msg[1:]
 
 
-def _hint(err: dict, annotation, names) -> str:
+def near_miss(err: dict, annotation, names=()) -> str:
     """``; did you mean 'time'?`` for a near miss of a choice or a field name."""
     if err["type"] == "literal_error":
         pool = [str(c) for c in (choices_of(annotation) or ())]
@@ -444,4 +502,4 @@ def message(exc: ValidationError, label: str, annotations: dict, *, root: str | 
     if err["type"] not in ("missing", "json_invalid") and "input" in err:
         got = f", got {show(err['input'])}"
     more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
-    return f"{name} {what}{got}{_hint(err, annotation, names)}{more}".strip()
+    return f"{name} {what}{got}{near_miss(err, annotation, names)}{more}".strip()

@@ -27,7 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from anmrehab.data.reading import check_input_file
 from anmrehab.errors import OptionError
-from anmrehab.schema.base import Count, Real, Text, message, show
+from anmrehab.schema.base import Above, Count, Real, Text, message, show
 from anmrehab.schema.limits import LIMITS
 
 __all__ = [
@@ -46,7 +46,7 @@ Seed = Count[0, LIMITS["--seed"].hi]
 Cycles = Count[0, LIMITS["--cycles"].hi]
 Budget = Count[1, LIMITS["--cycles"].hi]
 Seconds = Real[0, None]
-Step = Real[0, 3600, "(]"]
+Step = Above[0, 3600]
 
 
 class _Record(BaseModel):

@@ -4,8 +4,9 @@ The text is read as JSON (``12``, ``0.5``, ``[3, 2, 1]``, ``true``, ``null``) an
 strictly against the field's annotation, so nothing is rounded or coerced: ``1.9`` is not a
 whole number, ``maybe``, ``2`` and ``ture`` are not booleans, ``NaN``, ``1e400`` and nesting
 are refused. Conveniences that change no value: a text field takes the word itself
-(``decode=time``), a boolean takes ``true``/``false`` in any case, a list may be written
-without its brackets (``delays=3,2,1``) and ``none``/``null`` is None where None is allowed.
+(``decode=time``), a boolean takes ``true``/``false`` in any case and ``1``/``0``, a list may
+be written without its brackets (``delays=3,2,1``), a number as ``.5``, and ``none``/``null``
+is None where None is allowed.
 """
 
 from __future__ import annotations
@@ -20,7 +21,15 @@ from typing import Any
 from pydantic import ValidationError
 
 from anmrehab.errors import OptionError
-from anmrehab.schema.base import adapter, describe_error, field_types, optional, show, unwrap
+from anmrehab.schema.base import (
+    adapter,
+    describe_error,
+    field_types,
+    near_miss,
+    optional,
+    show,
+    unwrap,
+)
 
 __all__ = ["MAX_TEXT", "apply_sets", "parse_text", "split_set"]
 
@@ -59,7 +68,7 @@ def parse_text(raw: str, annotation) -> Any:
                 pass
         value_json = json.dumps(text)
     elif kind == "bool":
-        value_json = text.lower()
+        value_json = {"1": "true", "0": "false"}.get(text, text.lower())
     elif kind == "list" and not text.startswith("["):
         value_json = _decimals(f"[{text}]")
     else:
@@ -84,7 +93,8 @@ def parse_text(raw: str, annotation) -> Any:
             what, where = f"needs {n} values", ""
         got = show(err["input"]) if "input" in err and err["type"] != "json_invalid" else None
         got = got if got is not None else show(text)
-        raise ValueError(f"{where} {what}, got {got}".strip()) from None
+        hint = near_miss(err, item)
+        raise ValueError(f"{where} {what}, got {got}{hint}".strip()) from None
 
 
 def _decimals(text: str) -> str:

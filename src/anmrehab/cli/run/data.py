@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from rich.markup import escape
 
+from anmrehab.cli.app import notice
 from anmrehab.experiments.toronto import banner, load_or_synthesize
 
 __all__ = ["toronto_dataset"]
@@ -13,12 +14,13 @@ def toronto_dataset(trsp: str | None, console):
     """The TRSP dataset at ``trsp``, or the synthetic stand-in (seed 0, full profile) made in a
     temporary folder; and its provenance and banner."""
     if trsp is None:
-        console.print(
+        notice(
             "no --trsp: generating the synthetic stand-in (seed 0, profile full) in a temporary "
-            "folder"
+            "folder",
+            console,
         )
     ds, info = load_or_synthesize(trsp)
     flag = banner(info)
     if flag:
-        console.print(f"[bold red]{escape(flag)}[/]", soft_wrap=True)
+        notice(f"[bold red]{escape(flag)}[/]", console, markup=True)
     return ds, info, flag

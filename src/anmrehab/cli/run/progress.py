@@ -9,7 +9,6 @@ are recorded and how to finish.
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from collections.abc import Callable
@@ -19,10 +18,11 @@ import click
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from anmrehab.cli.app import fail
+from anmrehab.cli.app import NOTICES, fail
 from anmrehab.errors import ClusterError
 from anmrehab.folders import check_output
 from anmrehab.parallel import parse_scheduler
+from anmrehab.schema.env import value as env_value
 
 __all__ = ["PRELOAD", "Display", "interval", "run_progress", "runs_line", "start"]
 
@@ -34,10 +34,7 @@ INTERVAL_S = 10.0
 
 def interval() -> float:
     """Seconds between progress lines in a log: ``ANMREHAB_PROGRESS_INTERVAL``, else 10."""
-    try:
-        return max(0.0, float(os.environ.get("ANMREHAB_PROGRESS_INTERVAL", INTERVAL_S)))
-    except ValueError:
-        return INTERVAL_S
+    return float(env_value("ANMREHAB_PROGRESS_INTERVAL"))
 
 
 def _clock(seconds: float) -> str:
@@ -63,6 +60,7 @@ class Display:
         self._task = None
 
     def __enter__(self) -> Display:
+        NOTICES.release()  # the checks are over: the work starts
         if self._bar is not None:
             self._bar.__enter__()
             extra = {k: v for k, v in self.fields.items() if k not in ("completed", "total")}

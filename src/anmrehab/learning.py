@@ -205,11 +205,14 @@ class _Estimate:
     first cycles, before anything is written: after :data:`CALIBRATION_S` seconds or
     :data:`CALIBRATION_CYCLES` cycles, or before the first write, whichever comes first."""
 
-    def __init__(self, what: str, go_ahead: bool):
-        self.what, self.go_ahead, self.done = what, go_ahead, go_ahead
+    def __init__(self, what: str, go_ahead: bool, checked: Callable[[], object] | None = None):
+        self.what, self.go_ahead, self.done = what, go_ahead, False
+        self._checked = checked
 
     def due(self, elapsed: float, cycles: int) -> bool:
-        return not self.done and (elapsed >= CALIBRATION_S or cycles >= CALIBRATION_CYCLES)
+        return not self.done and (
+            self.go_ahead or elapsed >= CALIBRATION_S or cycles >= CALIBRATION_CYCLES
+        )
 
     def check(self, elapsed: float, cycles: int, left: int) -> None:
         if self.done or cycles < 1:
@@ -223,6 +226,8 @@ class _Estimate:
             fix="lower --cycles",
             go_ahead=self.go_ahead,
         )
+        if self._checked is not None:
+            self._checked()
 
 
 def _finite(x):
@@ -245,6 +250,7 @@ def learn_run(
     max_rows: int | None = None,
     force: bool = False,
     go_ahead: bool = False,
+    checked: Callable[[], object] | None = None,
 ) -> RunResult:
     """Learn ``target`` from ``input`` for ``cycles`` cycles and write the run folder ``out``.
 
@@ -254,7 +260,8 @@ def learn_run(
     ``force`` writes into a folder holding other files), the inputs are read (at most
     ``max_rows`` rows each), the learner's memory is estimated (:func:`check_fits`), a
     population none of whose neurons fires is refused (:func:`check_fires`), and a run
-    whose first cycles say it would take hours is refused unless ``go_ahead``.
+    whose first cycles say it would take hours is refused unless ``go_ahead``; ``checked()``
+    is called once that estimate has passed (the command line starts its display then).
     """
     if cycles < 1:
         raise OptionError(f"--cycles must be ≥ 1, got {cycles}")
@@ -300,7 +307,7 @@ def learn_run(
             "processor": platform.machine(),
         },
     }
-    estimate = _Estimate(f"learning {cycles:,} cycles", go_ahead)
+    estimate = _Estimate(f"learning {cycles:,} cycles", go_ahead, checked)
     return _drive(anm, out, meta, progress, checkpoint_every, plot, estimate, make_output)
 
 
@@ -313,10 +320,12 @@ def resume_run(
     plot: bool = True,
     max_rows: int | None = None,
     go_ahead: bool = False,
+    checked: Callable[[], object] | None = None,
 ) -> RunResult:
     """Continue the run in folder ``out`` (interrupted, or done and extended with ``cycles``);
     the folder must be one :func:`learn_run` wrote, and writable. The rest is refused if its
-    first cycles say it would take hours, unless ``go_ahead``."""
+    first cycles say it would take hours, unless ``go_ahead`` (``checked`` as in
+    :func:`learn_run`)."""
     out = check_resume(out, COMMAND)
     meta = read_json(
         out / RUN_JSON,
@@ -346,7 +355,7 @@ def resume_run(
     if anm.state.cycle - meta["start_cycle"] != meta["cycles_done"]:
         meta["cycles_done"] = anm.state.cycle - meta["start_cycle"]
     left = meta["cycles"] - meta["cycles_done"]
-    estimate = _Estimate(f"the {left:,} cycles left", go_ahead)
+    estimate = _Estimate(f"the {left:,} cycles left", go_ahead, checked)
     return _drive(anm, out, meta, progress, checkpoint_every, plot, estimate)
 
 

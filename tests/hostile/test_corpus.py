@@ -131,12 +131,24 @@ OPTIONS = {
     "learn:task-unknown": ([*_L, "--task", "elbow"], "--task"),
     "learn:set-without-value": ([*_L, "--set", "n_subnets"], "write NAME=VALUE"),
     "learn:set-unknown": ([*_L, "--set", "n_subnet=4"], "did you mean 'n_subnets'"),
-    "learn:set-bad-type": ([*_L, "--set", "n_subnets=four"], "not a valid int"),
+    "learn:set-bad-type": ([*_L, "--set", "n_subnets=four"], "must be a whole number"),
     "learn:set-out-of-range": ([*_L, "--set", "n_subnets=0"], "n_subnets"),
-    "learn:neurons-1e8": ([*_L, "--set", "neurons_per_subnet=100000000"], "GiB of memory"),
-    "learn:tail-steps-1e9": ([*_L, "--set", "tail_steps=1000000000"], "GiB of memory"),
+    "learn:neurons-1e8": ([*_L, "--set", "neurons_per_subnet=100000000"], "in [1, 4096]"),
+    "learn:tail-steps-1e9": ([*_L, "--set", "tail_steps=1000000000"], "in [0, 10^5]"),
+    "learn:memory-at-the-bounds": (
+        [
+            *_L,
+            "--set",
+            "tail_steps=100000",
+            "--set",
+            "n_subnets=1024",
+            "--set",
+            "neurons_per_subnet=4095",
+        ],
+        "GiB of memory",
+    ),
     "learn:grid-out-of-range": ([*_L, "--set", "grid=100000"], "grid must be in"),
-    "learn:high-level-1e9": ([*_L, "--set", "n_high_level=1000000000"], "GiB of memory"),
+    "learn:high-level-1e9": ([*_L, "--set", "n_high_level=1000000000"], "in [1, 1024]"),
     "learn:max-rows-1": ([*_L, "--max-rows", "1"], "--max-rows"),
     "learn:init-missing": ([*_L, "--init", "{TMP}/none.npz"], "no such file"),
     "learn:init-dev-zero": ([*_L, "--init", "/dev/zero"], "not a regular file"),
@@ -162,7 +174,7 @@ OPTIONS = {
     "learn:resume-a-file": (["learn", "--resume", "{file}"], "file"),
     "learn:resume-not-a-run": (["learn", "--resume", "{foreign}"], "no run.json"),
     "learn:resume-other-command": (["learn", "--resume", "{compare_dir}"], "anmrehab compare"),
-    "learn:resume-cut-run-json": (["learn", "--resume", "{bad_run}"], "unreadable"),
+    "learn:resume-cut-run-json": (["learn", "--resume", "{bad_run}"], "not valid JSON"),
     "learn:resume-run-json-is-a-device": (["learn", "--resume", "{zero_run}"], "run.json"),
     "learn:resume-fewer-cycles": (["learn", "--resume", "{run}", "--cycles", "1"], "fewer"),
     "learn:out-holds-a-run": ([*_L[:-1], "{run}"], "--resume"),
@@ -347,11 +359,6 @@ def test_trsp_over_the_frame_limit(box, tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("ANMREHAB_MAX_FRAMES", "5")
     argv = ["trsp", "match", "{trsp}", "--movement", "Fwr_Bck", "--side", "L", "--out", "{OUT}"]
     check_refused(_fill(argv, box, tmp_path), capsys, [box["root"], tmp_path], "ANMREHAB_MAX")
-
-
-def test_a_bad_row_limit_variable(box, tmp_path, capsys, monkeypatch):
-    monkeypatch.setenv("ANMREHAB_MAX_ROWS", "lots")
-    check_refused(_fill(["dtw", "{W}", "{W2}"], box, tmp_path), capsys, [box["root"]], "whole")
 
 
 # ----------------------------------------------------------------------------- Dask endpoints

@@ -14,7 +14,7 @@ from anmrehab.experiments.compare.reproduce import COMMAND
 from anmrehab.parallel import make_executor
 
 
-def compare(suite, scale, seeds, data, workers, scheduler, out, no_plot, force) -> None:
+def compare(suite, scale, seeds, data, workers, scheduler, out, no_plot, force, yes) -> None:
     require_cma()
     t0, sc, console = start(get_scale, scale, scheduler, out, COMMAND, force)
     n_seeds = sc.default_seeds if seeds is None else seeds
@@ -25,7 +25,7 @@ def compare(suite, scale, seeds, data, workers, scheduler, out, no_plot, force) 
     ):
         res = run_compare(
             suite, sc, n_seeds, out, ex, data=data, progress=on_run, report=True,
-            figures=not no_plot, force=force,
+            figures=not no_plot, force=force, go_ahead=yes,
         )  # fmt: skip
     lines = [runs_line(res, f"{res.plan.total:,} evaluations", time.perf_counter() - t0, ex)]
     for sec in res.results:

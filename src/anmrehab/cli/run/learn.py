@@ -118,9 +118,11 @@ def learn(
         cps=0.0,
     )
     with display:
+        checked = []  # the display starts once the time estimate has passed
 
         def on_cycle(done, total, best, cps):
-            display.update(completed=done, total=total, best=best, cps=cps)
+            if checked:
+                display.update(completed=done, total=total, best=best, cps=cps)
 
         if resume is not None:
             res = resume_run(
@@ -130,6 +132,7 @@ def learn(
                 plot=not no_plot,
                 max_rows=max_rows,
                 go_ahead=yes,
+                checked=lambda: checked.append(True),
             )
         else:
             res = learn_run(
@@ -146,6 +149,7 @@ def learn(
                 max_rows=max_rows,
                 force=force,
                 go_ahead=yes,
+                checked=lambda: checked.append(True),
             )
     if res.status == "interrupted":
         click.echo(

@@ -44,7 +44,8 @@ def _clock(seconds: float) -> str:
 
 class Display:
     """One progress display: ``columns`` as a rich bar on a terminal; elsewhere
-    ``line(fields)`` printed as ``anmrehab: <line>`` every :func:`interval` seconds.
+    ``line(fields)`` printed as ``anmrehab: <line>`` every :func:`interval` seconds. Nothing
+    shows before the first :meth:`update`, which marks the end of the command's checks.
 
     ``fields`` hold ``completed`` and ``total`` (None: unknown, no percentage) and whatever
     the columns and the line read.
@@ -58,23 +59,31 @@ class Display:
         self._every = interval()
         self._bar = Progress(*columns, console=console) if self.terminal else None
         self._task = None
+        self._started = False
 
     def __enter__(self) -> Display:
-        NOTICES.release()  # the checks are over: the work starts
+        return self
+
+    def _start(self) -> None:
+        """The first update: the command's checks are over and the work runs. Show what
+        they held (:data:`anmrehab.cli.app.NOTICES`), then the bar."""
+        self._started = True
+        NOTICES.release()
         if self._bar is not None:
             self._bar.__enter__()
             extra = {k: v for k, v in self.fields.items() if k not in ("completed", "total")}
             self._task = self._bar.add_task(
                 "", total=self.fields["total"], completed=self.fields["completed"], **extra
             )
-        return self
 
     def __exit__(self, *exc):
-        if self._bar is not None:
+        if self._bar is not None and self._started:
             self._bar.__exit__(*exc)
         return False
 
     def update(self, **fields) -> None:
+        if not self._started:
+            self._start()
         self.fields.update(fields)
         if self._bar is not None:
             self._bar.update(self._task, **fields)

@@ -26,7 +26,7 @@ def _findings(outcome, ids, *, prefix: bool) -> list[str]:
     return out
 
 
-def world(scale, seeds, workers, scheduler, out, no_plot, force) -> None:
+def world(scale, seeds, workers, scheduler, out, no_plot, force, yes) -> None:
     t0, sc, console = start(get_world_scale, scale, scheduler, out, WORLD, force)
     n_seeds = sc.default_seeds if seeds is None else seeds
     label = "of {task.total:,.0f} cycles"
@@ -35,8 +35,9 @@ def world(scale, seeds, workers, scheduler, out, no_plot, force) -> None:
         run_progress(console, label, out=out) as on_run,
     ):
         res = reproduce_world(
-            sc, n_seeds, out, ex, on_run, report=True, figures=not no_plot, force=force
-        )
+            sc, n_seeds, out, ex, on_run, report=True, figures=not no_plot, force=force,
+            go_ahead=yes,
+        )  # fmt: skip
     amount = f"{res.plan.total:,} cycles"
     lines = [runs_line(res, amount, time.perf_counter() - t0, ex)]
     lines += _findings(res, ("table3", "table8"), prefix=False)
@@ -44,7 +45,7 @@ def world(scale, seeds, workers, scheduler, out, no_plot, force) -> None:
     click.echo("\n".join(lines))
 
 
-def toronto(scale, seeds, trsp, bounds_scope, workers, scheduler, out, no_plot, force) -> None:
+def toronto(scale, seeds, trsp, bounds_scope, workers, scheduler, out, no_plot, force, yes) -> None:
     t0, sc, console = start(get_toronto_scale, scale, scheduler, out, TORONTO, force)
     n_seeds = sc.default_seeds if seeds is None else seeds
     ds, info, _ = toronto_dataset(trsp, console)
@@ -55,8 +56,9 @@ def toronto(scale, seeds, trsp, bounds_scope, workers, scheduler, out, no_plot, 
         run_progress(console, label, out=out) as on_run,
     ):
         res = reproduce_toronto(
-            sc, n_seeds, out, ex, data, on_run, report=True, figures=not no_plot, force=force
-        )
+            sc, n_seeds, out, ex, data, on_run, report=True, figures=not no_plot, force=force,
+            go_ahead=yes,
+        )  # fmt: skip
     amount = f"≤ {res.plan.total:,} cycles"
     lines = [runs_line(res, amount, time.perf_counter() - t0, ex)]
     lines += _findings(res, ("table13", "table22", "table24", "toronto_bounds"), prefix=True)

@@ -167,10 +167,12 @@ def write_report(out, sections, manifest: dict, *, figures: bool = True, finish=
 
 def compare(
     suite, scale, seeds, out, executor, *, data=None, progress=None, report: bool = False,
-    figures: bool = True, force: bool = False,
+    figures: bool = True, force: bool = False, go_ahead: bool = False,
 ) -> Outcome:  # fmt: skip
     """Plan, check the folder, run, tabulate (and with ``report`` write the report):
     ``(plan, records, sections, manifest)``, with ``.executed`` and ``.written`` besides."""
     writer = partial(write_report, figures=figures) if report else None
     p = plan(suite, scale, seeds, out, data=data)
-    return run_plan(p, executor, results, progress=progress, report=writer, force=force)
+    return run_plan(
+        p, executor, results, progress=progress, report=writer, force=force, go_ahead=go_ahead
+    )

@@ -20,12 +20,17 @@ from pathlib import Path
 
 from anmrehab.anm.memory import memory_estimate
 from anmrehab.arm.movements import N_POINTS
+from anmrehab.experiments.framework.chain import time_per_unit
 from anmrehab.experiments.framework.folder import begin, finish, open_folder
 from anmrehab.experiments.framework.plan import RunPlan
 from anmrehab.experiments.framework.store import run_specs
-from anmrehab.resources import check_memory
+from anmrehab.resources import LONG_WORK_S, check_memory, check_time
 
-__all__ = ["Outcome", "check_plan_fits", "reproduce_plan", "run_plan"]
+__all__ = ["Outcome", "check_plan_fits", "check_plan_time", "reproduce_plan", "run_plan"]
+
+#: A plan of fewer cycles or evaluations left than this is not timed: even at this many
+#: seconds each (far slower than any scale's runs) it would take less than the hour.
+SLOW_UNIT_S = 0.05
 
 
 def check_plan_fits(plan: RunPlan, executor) -> None:
@@ -47,6 +52,24 @@ def check_plan_fits(plan: RunPlan, executor) -> None:
         what=f"each run of `{plan.command}`",
         fix="use fewer --workers, a smaller scale, or other parameters",
         processes=workers,
+    )
+
+
+def check_plan_time(plan: RunPlan, executor, todo: list, *, go_ahead: bool = False) -> None:
+    """Refuse a plan whose runs left (``todo``) would take hours (:func:`check_time`), timed
+    on the first cycles or evaluations of the largest of them, unless ``go_ahead``."""
+    units = sum(s.budget for s in todo)
+    if go_ahead or not todo or units * SLOW_UNIT_S <= LONG_WORK_S:
+        return
+    per_unit, n = time_per_unit(max(todo, key=lambda s: s.budget))
+    parallel = max(1, int(getattr(executor, "workers", 1) or 1))
+    unit = plan.units.rstrip("s")
+    check_time(
+        units * per_unit / parallel,
+        what=f"the {len(todo):,} runs left ({units:,} {plan.units})",
+        basis=f"{per_unit * 1e3:,.2f} ms a {unit}, measured on {n:,}, on {parallel} worker(s)",
+        fix="use fewer --seeds or a smaller --scale",
+        go_ahead=go_ahead,
     )
 
 
@@ -73,6 +96,7 @@ def run_plan(
     progress: Callable[[int, int, int, int], None] | None = None,
     report: Callable[[Path, list, dict], list[Path]] | None = None,
     force: bool = False,
+    go_ahead: bool = False,
 ) -> Outcome:
     """Run ``plan`` through ``executor`` and tabulate it (see the module docstring).
 
@@ -83,7 +107,8 @@ def run_plan(
     ``progress(runs_done, runs_total, budget_done, budget_total)`` is called at the start and
     after each finished run. Before any run: the memory the largest run needs, times the
     local workers, must fit (:func:`check_plan_fits`), and the folder must be this command's
-    to write (``force``: even if it holds other files; see :func:`anmrehab.folders.check_output`).
+    to write (``force``: even if it holds other files; see :func:`anmrehab.folders.check_output`),
+    and the runs left must not take hours (:func:`check_plan_time`; ``go_ahead`` skips it).
     """
     t0 = time.perf_counter()
     check_plan_fits(plan, executor)
@@ -92,6 +117,9 @@ def run_plan(
     )
     store = plan.store
     recorded = store.load_all(plan.specs)  # every record checked before anything is written
+    check_plan_time(
+        plan, executor, [s for s in plan.specs if s.name not in recorded], go_ahead=go_ahead
+    )
     begin(plan, manifest)
     records = run_specs(
         plan.specs, executor, store, progress, priority=plan.priority, recorded=recorded
@@ -139,9 +167,12 @@ def reproduce_plan(
     report: bool = False,
     figures: bool = True,
     force: bool = False,
+    go_ahead: bool = False,
 ) -> Outcome:
     """Check the folder, run, tabulate (and with ``report`` write the report through
     ``write_report(out, sections, manifest, figures=…, finish=…)``): ``(plan, records, results,
     manifest)``, with ``.executed`` and ``.written`` besides. The reproductions' entry point."""
     writer = partial(write_report, figures=figures) if report else None
-    return run_plan(plan, executor, results, progress=progress, report=writer, force=force)
+    return run_plan(
+        plan, executor, results, progress=progress, report=writer, force=force, go_ahead=go_ahead
+    )

@@ -35,10 +35,14 @@ def test_the_estimate_covers_the_learners_arrays():
 
 def test_the_estimate_grows_with_what_the_issue_found():
     base = sum(memory_estimate(ANMParams(), 50, 50).values())
-    big = memory_estimate(ANMParams(neurons_per_subnet=100_000_000), 50, 50)
-    assert sum(big.values()) > 47 * 2**30 > 1000 * base  # the 47.7 GiB array, and more
-    long = memory_estimate(ANMParams(tail_steps=1_000_000_000), 50, 50)
-    assert long["spike cache"] > 200 * 2**30  # the 238 GiB spike cache
+    # the largest the schema allows (neurons_per_subnet=10^8 and tail_steps=10^9 are refused
+    # by their bounds now)
+    big = memory_estimate(ANMParams(neurons_per_subnet=4096, n_subnets=1024, grid=32), 50, 50)
+    assert big["genomes"] > 20 * 2**30 > 1000 * base
+    long = memory_estimate(
+        ANMParams(tail_steps=100_000, n_subnets=1024, neurons_per_subnet=4096), 50, 50
+    )
+    assert long["spike cache"] > 200 * 2**30
 
 
 def test_check_memory_refuses_with_the_estimate(monkeypatch):

@@ -6,6 +6,8 @@ with exit status 2 and no traceback.
 
 from __future__ import annotations
 
+import errno
+
 
 class AnmRehabError(Exception):
     """Base class of every error this package raises on purpose."""
@@ -48,6 +50,29 @@ class DatasetError(AnmRehabError):
 
 class MissingExtraError(AnmRehabError, ImportError):
     """An optional dependency is not installed; the message names the extra to install."""
+
+
+class WriteError(AnmRehabError, OSError):
+    """A file cannot be written: the disk is full, the file system read-only, no permission.
+    Nothing half-written is left (see :mod:`anmrehab.atomic`)."""
+
+
+#: What to do about a write that failed, by ``errno``.
+WRITE_FIXES = {
+    errno.ENOSPC: "the disk is full: free some space, or write to another --out folder",
+    errno.EDQUOT: "the disk quota is used up: free some space, or write elsewhere",
+    errno.EROFS: "the file system is read-only: write to another --out folder",
+    errno.EACCES: "no permission to write there: write to another --out folder",
+    errno.EPERM: "no permission to write there: write to another --out folder",
+}
+
+
+def write_error(path, exc: OSError) -> WriteError:
+    """The :class:`WriteError` of ``exc``, raised while writing ``path``."""
+    fix = WRITE_FIXES.get(exc.errno or 0, "check the folder and the disk")
+    err = WriteError(f"{path}: cannot be written ({exc.strerror or exc}); {fix}")
+    err.errno = exc.errno
+    return err
 
 
 class ClusterError(AnmRehabError):

@@ -154,7 +154,9 @@ def check_fits(params: ANMParams, task) -> None:
 def _init_params(init, kind: str, task) -> ANMParams:
     """The parameters of checkpoint ``init``, after checking it can start a ``kind`` task."""
     try:
-        check_input_file(init, max_bytes=MAX_CHECKPOINT_BYTES, raise_with="give another one")
+        check_input_file(
+            init, max_bytes=MAX_CHECKPOINT_BYTES, raise_with="give a checkpoint.npz of a run"
+        )
     except ValueError as exc:
         raise CheckpointError(f"--init {init}: {exc}") from None
     stored = ANMParams.from_dict(read_meta(init)["params"])

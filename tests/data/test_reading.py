@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from anmrehab.data.reading import check_input_file, max_rows, parse_number
-from anmrehab.errors import OptionError
+from anmrehab.schema import env
 
 
 @pytest.mark.parametrize(
@@ -53,5 +53,6 @@ def test_the_row_limit_variable(monkeypatch):
     monkeypatch.setenv("ANMREHAB_MAX_ROWS", "50,000")
     assert max_rows() == 50_000
     monkeypatch.setenv("ANMREHAB_MAX_ROWS", "0")
-    with pytest.raises(OptionError, match="ANMREHAB_MAX_ROWS"):
-        max_rows()
+    monkeypatch.setattr(env, "_REPORTED", set())
+    with pytest.warns(env.EnvironmentValueWarning, match=r"ANMREHAB_MAX_ROWS='0' must be in"):
+        assert max_rows() == 20_000  # the documented fallback

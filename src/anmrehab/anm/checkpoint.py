@@ -19,22 +19,51 @@ import hashlib
 import io
 import json
 import math
+import stat
 import zipfile
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from anmrehab.anm.genome import FIELDS, Genome
 from anmrehab.anm.params import ANMParams
 from anmrehab.anm.state import ANMState
 from anmrehab.atomic import atomic_write_bytes
 from anmrehab.errors import CheckpointError
+from anmrehab.schema.base import Count, Text, message
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "load_checkpoint", "save_checkpoint"]
 
 FORMAT = "anmrehab-anm-checkpoint"
 FORMAT_VERSION = 1
+#: The longest ``meta`` read (a 10,000-cycle history takes about 300 KB).
+MAX_META_CHARS = 64 << 20
+#: A fitness as stored: a number, or ``"inf"``/``"nan"`` for the values JSON cannot hold.
+Fitness = float | Literal["inf", "-inf", "nan"]
+
+
+class CheckpointMeta(BaseModel):
+    """The ``meta`` record of a checkpoint, checked before any of it is used (its arrays are
+    checked by the digest and against the parameters)."""
+
+    model_config = ConfigDict(strict=True, extra="allow", allow_inf_nan=False)
+
+    format: Literal["anmrehab-anm-checkpoint"]
+    format_version: Literal[1]
+    anmrehab_version: Text[100]
+    params: dict[str, Any]
+    params_digest: Text[64]
+    task_name: Text[10_000] = ""
+    cycle: Count[0, 10**12]
+    elite_fitness: Fitness
+    history_fitness: list[Fitness] = Field(max_length=10**9)
+    history_level: list[Literal["cytoskeletal", "reference"]] = Field(max_length=10**9)
+    carry_over: list[tuple[Count[0, 10**12], Fitness]] = Field(default_factory=list)
+    rng: dict[str, Any]
+    digest: Text[64]
 
 
 def package_version() -> str:
@@ -108,12 +137,36 @@ def read_meta(path) -> dict:
     return _open(path)[0]
 
 
+def _kind(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISFIFO(mode):
+        return "a pipe"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    return "not a regular file"
+
+
 def _open(path):
     p = Path(path)
-    if not p.is_file():
-        raise CheckpointError(f"{path}: no such checkpoint file")
-    with open(p, "rb") as fh:
-        magic = fh.read(4)
+    try:
+        st = p.stat()
+    except FileNotFoundError:
+        raise CheckpointError(f"{path}: no such checkpoint file") from None
+    except (OSError, ValueError) as exc:
+        raise CheckpointError(f"{path}: cannot be read ({getattr(exc, 'strerror', exc)})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise CheckpointError(
+            f"{path}: is {_kind(st.st_mode)}, not a checkpoint file; pass the checkpoint.npz "
+            "of a run folder"
+        )
+    try:
+        with open(p, "rb") as fh:
+            magic = fh.read(4)
+    except OSError as exc:
+        raise CheckpointError(
+            f"{path}: cannot be read ({exc.strerror or exc}); check its permissions"
+        ) from None
     if magic != b"PK\x03\x04":  # every .npz is a zip archive
         raise CheckpointError(
             f"{path}: not an anmrehab checkpoint (not an .npz archive); pass the "
@@ -141,18 +194,29 @@ def _open(path):
         ) from None
     if "meta" not in data:
         raise CheckpointError(f"{path}: not an anmrehab checkpoint (no meta record)")
+    text = str(data.pop("meta"))
     try:
-        meta = json.loads(str(data.pop("meta")))
-    except json.JSONDecodeError:
-        raise CheckpointError(f"{path}: corrupt checkpoint (meta is not JSON)") from None
-    if meta.get("format") != FORMAT:
-        raise CheckpointError(f"{path}: not an anmrehab checkpoint (format {meta.get('format')!r})")
+        head = json.loads(text) if len(text) < MAX_META_CHARS else None
+    except (json.JSONDecodeError, RecursionError):
+        head = None
+    if not isinstance(head, dict):
+        raise CheckpointError(f"{path}: corrupt checkpoint (meta is not a JSON object)")
+    if head.get("format") != FORMAT:
+        raise CheckpointError(f"{path}: not an anmrehab checkpoint (format {head.get('format')!r})")
+    meta = head
     if meta.get("format_version") != FORMAT_VERSION:
         raise CheckpointError(
             f"{path}: checkpoint format version {meta.get('format_version')!r}, this anmrehab "
             f"reads version {FORMAT_VERSION}; re-create it with anmrehab "
             f"{meta.get('anmrehab_version', '?')} or start afresh"
         )
+    try:
+        CheckpointMeta.model_validate_json(text)
+    except ValidationError as exc:
+        raise CheckpointError(
+            f"{path}: corrupt checkpoint ({message(exc, 'meta', {})}); use another checkpoint "
+            "or start afresh"
+        ) from None
     return meta, data
 
 

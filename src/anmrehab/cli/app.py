@@ -19,6 +19,7 @@ answer without importing NumPy, numba or MuJoCo (``benchmarks/bench_cli.py``).
 
 from __future__ import annotations
 
+import errno
 import functools
 import importlib
 import signal
@@ -29,7 +30,7 @@ import warnings
 import click
 
 from anmrehab import __version__
-from anmrehab.errors import AnmRehabError
+from anmrehab.errors import AnmRehabError, write_error
 
 __all__ = [
     "COMMANDS",
@@ -55,6 +56,9 @@ COMMANDS = {
 }
 
 
+#: A full disk, a used-up quota, a read-only file system: ``errno`` values that are the
+#: machine's, never a bug's, and become one line wherever they are raised.
+DISK_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EROFS)
 #: What checks the environment variables before a command's body is imported.
 ENV_CHECK = "anmrehab.schema.env:check_environment"
 
@@ -221,6 +225,10 @@ def main(argv: list[str] | None = None) -> None:
         fail(exc.format_message())
     except AnmRehabError as exc:
         fail(str(exc))
+    except OSError as exc:  # a write outside anmrehab.atomic (a folder made, a cache)
+        if exc.errno not in DISK_ERRNOS:
+            raise
+        fail(str(write_error(exc.filename or "a file", exc)))
     except KeyboardInterrupt:
         _interrupted()
     finally:

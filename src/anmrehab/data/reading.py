@@ -92,6 +92,8 @@ def check_input_file(path, *, max_bytes: int, raise_with: str, limit: str = "") 
         raise ValueError("no such file; check the path") from None
     except OSError as exc:
         raise ValueError(f"cannot be read ({exc.strerror or exc})") from None
+    except ValueError as exc:  # a NUL byte in the path, say
+        raise ValueError(f"is not a usable path ({exc})") from None
     if stat.S_ISDIR(st.st_mode):
         raise ValueError("is a folder, not a file")
     if not stat.S_ISREG(st.st_mode):
@@ -107,8 +109,10 @@ def check_input_file(path, *, max_bytes: int, raise_with: str, limit: str = "") 
         raise ValueError(f"is {kind}, not a regular file; give a file on disk")
     if st.st_size > max_bytes:
         cap = f"{max_bytes / 2**20:,.1f} MiB"
-        of = f"the most a file of {limit} (the limit) takes is {cap}" if limit else f"limit {cap}"
-        raise ValueError(
-            f"is {st.st_size / 2**20:,.1f} MiB, and {of}; resample it shorter, or {raise_with}"
-        )
+        if limit:  # a file of rows: shorter data, or a higher row limit
+            of = f"the most a file of {limit} (the limit) takes is {cap}"
+            todo = f"resample it shorter, or {raise_with}" if raise_with else "resample it shorter"
+        else:
+            of, todo = f"the limit is {cap}", raise_with or "give a smaller file"
+        raise ValueError(f"is {st.st_size / 2**20:,.1f} MiB, and {of}; {todo}")
     return st

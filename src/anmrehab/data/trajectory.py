@@ -23,6 +23,7 @@ from anmrehab.atomic import atomic_write_text
 from anmrehab.data import reading
 from anmrehab.data.reading import BYTES_PER_ROW, check_input_file, parse_number
 from anmrehab.errors import ShapeError, TrajectoryError
+from anmrehab.schema.base import show
 
 __all__ = ["Trajectory", "read_csv", "resample", "validate_points", "write_csv"]
 
@@ -166,13 +167,14 @@ def read_csv(
     p = Path(path)
     label = str(path)
     limit = reading.max_rows() if max_rows is None else int(max_rows)
-    rows = list(csv.reader(io.StringIO(_read_text(p, label, limit))))
-    # (line number, cells) for non-blank lines that are not comments (``# ...``); csv.reader
-    # gives one row per physical line here.
+    # (line number, cells) for non-blank lines that are not comments (``# ...``). The format
+    # is plain numbers, so a line is split at its commas (no quoting: a cell of any length,
+    # a stray quote or a NUL byte is one bad cell, never a parser error); quotes around a
+    # header's names are dropped.
     numbered = [
-        (i + 1, r)
-        for i, r in enumerate(rows)
-        if any(c.strip() for c in r) and not r[0].lstrip().startswith("#")
+        (i + 1, [c.strip().strip('"') for c in line.split(",")])
+        for i, line in enumerate(_read_text(p, label, limit).splitlines())
+        if line.strip(" \t\r\n,") and not line.lstrip().startswith("#")
     ]
     if not numbered:
         raise TrajectoryError(
@@ -214,9 +216,9 @@ def read_csv(
                 values[k, j] = parse_number(cell)
             except ValueError as exc:
                 what = (
-                    f"is {cell.strip()} (NaN and inf are not allowed)"
+                    f"is {show(cell.strip())} (NaN and inf are not allowed)"
                     if str(exc) == "not finite"
-                    else f"is not a number: {cell.strip()!r} (write plain decimals such as "
+                    else f"is not a number: {show(cell.strip())} (write plain decimals such as "
                     f"-0.25 or 1e-3)"
                 )
                 raise TrajectoryError(

@@ -5,10 +5,10 @@ from __future__ import annotations
 import sys
 
 import click
-from rich.console import Console
 from rich.progress import BarColumn, TextColumn, TimeRemainingColumn
 
 from anmrehab.cli.run.progress import Display
+from anmrehab.cli.run.progress import console as make_console
 from anmrehab.errors import OptionError
 from anmrehab.folders import check_output, check_resume
 from anmrehab.learning import COMMAND, default_params, learn_run, resume_run
@@ -99,7 +99,7 @@ def learn(
         check_output(out, COMMAND, force=force)
     else:
         check_resume(resume, COMMAND)
-    console = Console(stderr=True)
+    console = make_console(stderr=True)
     display = Display(
         console,
         [

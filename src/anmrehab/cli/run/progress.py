@@ -24,12 +24,32 @@ from anmrehab.folders import check_output
 from anmrehab.parallel import parse_scheduler
 from anmrehab.schema.env import value as env_value
 
-__all__ = ["PRELOAD", "Display", "interval", "run_progress", "runs_line", "start"]
+__all__ = [
+    "LOG_WIDTH",
+    "PRELOAD",
+    "Display",
+    "console",
+    "interval",
+    "run_progress",
+    "runs_line",
+    "start",
+]
 
 #: What a worker process imports once: the chain executor and everything it runs.
 PRELOAD = ("anmrehab.experiments.framework.chain",)
 #: Seconds between two progress lines when stderr is not a terminal.
 INTERVAL_S = 10.0
+
+
+#: The width of a console that is not a terminal (a log, a pipe): tables keep their natural
+#: width and lines are never wrapped, so that a log holds whole rows and one line per line.
+LOG_WIDTH = 10_000
+
+
+def console(*, stderr: bool = False) -> Console:
+    """A rich console for people: a terminal's width on a terminal, else :data:`LOG_WIDTH`."""
+    probe = Console(stderr=stderr)
+    return probe if probe.is_terminal else Console(stderr=stderr, width=LOG_WIDTH)
 
 
 def interval() -> float:
@@ -156,7 +176,7 @@ def start(get_scale, scale: str, scheduler: str | None, out, command: str, force
     if scheduler is not None:
         parse_scheduler(scheduler)
     check_output(out, command, force=force)
-    return t0, sc, Console(stderr=True)
+    return t0, sc, console(stderr=True)
 
 
 def runs_line(outcome, amount: str, seconds: float, executor) -> str:

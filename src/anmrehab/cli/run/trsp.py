@@ -5,10 +5,10 @@ from __future__ import annotations
 import time
 
 import click
-from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from anmrehab.cli.run.progress import console as make_console
 from anmrehab.data.trsp import MOVEMENTS, SIDES, load_dataset
 from anmrehab.data.trsp.inventory import MISSING, dataset_banner, inventory
 from anmrehab.data.trsp.synth import write_synthetic
@@ -24,7 +24,7 @@ def _print_banner(console, banner: str | None) -> None:
 def info(path: str, strict: bool) -> None:
     inv = inventory(path, strict=strict)
     ds = inv.dataset
-    console = Console()
+    console = make_console()
     _print_banner(console, inv.banner)
 
     def cell(v):
@@ -99,7 +99,7 @@ def cluster(path, out, metric, method, k, movements, sides, no_plot, force) -> N
         ds, out, metric=metric, method=method, k=k, movements=movements, sides=sides,
         plot=not no_plot, force=force,
     )  # fmt: skip
-    console = Console()
+    console = make_console()
     _print_banner(console, dataset_banner(ds))
     table = Table(title=f"Healthy clusters ({metric}, {method} linkage)")
     table.add_column("task", no_wrap=True)
@@ -118,10 +118,8 @@ def cluster(path, out, metric, method, k, movements, sides, no_plot, force) -> N
 def match(path, movements, sides, metric, out, no_plot, force) -> None:
     check_output(out, "anmrehab trsp match", force=force)
     ds = load_dataset(path)
-    console = Console()
-    _print_banner(console, dataset_banner(ds))
-    written = []
-    for movement in movements or MOVEMENTS:
+    written, tables = [], []
+    for movement in movements or MOVEMENTS:  # every file first: a failure is the only line
         for side in sides or SIDES:
             r, nearest, files = write_match(
                 ds, movement, side, out, metric=metric, plot=not no_plot, force=True
@@ -140,5 +138,9 @@ def match(path, movements, sides, metric, out, no_plot, force) -> None:
                     f"{row['distance']:.3f}" if has else "–",
                     str(row["n_compared"]),
                 )
-            console.print(table)
+            tables.append(table)
+    console = make_console()
+    _print_banner(console, dataset_banner(ds))
+    for table in tables:
+        console.print(table)
     console.print(f"wrote {len(written)} files to {out}")

@@ -6,11 +6,11 @@ import time
 from pathlib import Path
 
 import numpy as np
-from rich.console import Console
 from rich.table import Table
 
 from anmrehab.arm import movements
 from anmrehab.arm.world_files import write_world_dataset
+from anmrehab.cli.run.progress import console as make_console
 
 
 def world(out: str, servo: bool, no_plot: bool, force: bool) -> None:
@@ -35,7 +35,7 @@ def world(out: str, servo: bool, no_plot: bool, force: bool) -> None:
         if deviation is not None:
             row.append(f"{1000 * deviation[name]:.2f}")
         table.add_row(*row)
-    console = Console()
+    console = make_console()
     console.print(table)
     n_png = sum(p.suffix == ".png" for p in written)
     n_points = len(next(iter(dataset.values())))

@@ -3,6 +3,9 @@
 Files are parsed with numpy's C reader; only on trouble is a file rescanned line by line, so
 that the error names the file and the line. Recoverable oddities (a row count that is not a
 multiple of 25, a label count different from the frame count) are trimmed with a warning.
+A coordinate beyond :data:`MAX_COORDINATE` metres (a Kinect sees a few metres) is refused, so
+that no overflow reaches the preprocessing; a folder or file that cannot be read (its
+permissions) is one named error.
 """
 
 from __future__ import annotations
@@ -17,17 +20,26 @@ from anmrehab.data.trsp.constants import DT, LABELS, N_JOINTS, TRSPWarning
 from anmrehab.data.trsp.dataset import LABELS_FILE, POSITIONS_FILE, Trial
 from anmrehab.data.trsp.names import TaskName
 from anmrehab.errors import DatasetError
+from anmrehab.schema.base import show
 
-__all__ = ["read_joint_positions", "read_labels", "read_trial"]
+__all__ = ["MAX_COORDINATE", "read_joint_positions", "read_labels", "read_trial"]
+
+#: The largest coordinate, in metres, a joint position may have.
+MAX_COORDINATE = 1000.0
 
 
 def _find_file(folder: Path, name: str) -> Path | None:
     exact = folder / name
     if exact.is_file():
         return exact
-    for p in folder.iterdir():
-        if p.is_file() and p.name.lower() == name.lower():
-            return p
+    try:
+        for p in folder.iterdir():
+            if p.is_file() and p.name.lower() == name.lower():
+                return p
+    except OSError as exc:
+        raise DatasetError(
+            f"{folder}: cannot be read ({exc.strerror}); check its permissions"
+        ) from None
     return None
 
 
@@ -47,9 +59,9 @@ def _scan_numbers(path: Path, ncol: int, what: str) -> np.ndarray:
                     vals.append(parse_number(cell))
                 except ValueError as exc:
                     bad = (
-                        f"is {cell.strip()} (NaN and inf are not allowed)"
+                        f"is {show(cell.strip())} (NaN and inf are not allowed)"
                         if str(exc) == "not finite"
-                        else f"is not a number: {cell.strip()!r}"
+                        else f"is not a number: {show(cell.strip())}"
                     )
                     raise DatasetError(
                         f"{path}, line {lineno}: column {j + 1} {bad}; {what}"
@@ -80,11 +92,17 @@ def _read_numbers(path: Path, ncol: int, what: str, max_rows: int) -> np.ndarray
             )
     except (ValueError, UnicodeDecodeError):
         arr = None
+    except OSError as exc:
+        raise DatasetError(
+            f"{path}: cannot be read ({exc.strerror}); check its permissions"
+        ) from None
     if arr is None or arr.shape[1] != ncol or not np.isfinite(arr).all():
         try:
             arr = _scan_numbers(path, ncol, what)
         except UnicodeDecodeError as exc:
             raise DatasetError(f"{path}: not a UTF-8 text file ({exc.reason}); {what}") from None
+        except OSError as exc:
+            raise DatasetError(f"{path}: cannot be read ({exc.strerror})") from None
     if arr.shape[0] == 0:
         raise DatasetError(f"{path}: holds no data rows; {what}")
     if arr.shape[0] > max_rows:
@@ -103,6 +121,13 @@ def read_joint_positions(path, *, warn=None) -> np.ndarray:
     path = Path(path)
     what = f"expected 3 numbers (x,y,z) per line, {N_JOINTS} lines per frame, no header"
     rows = _read_numbers(path, 3, what, max_frames() * N_JOINTS)
+    far = np.abs(rows) > MAX_COORDINATE
+    if far.any():
+        k, j = np.argwhere(far)[0]
+        raise DatasetError(
+            f"{path}, line {_physical_line(path, int(k))}: column {j + 1} is {rows[k, j]:g}, "
+            f"beyond the ±{MAX_COORDINATE:g} m a joint position can be; {what}"
+        )
     extra = rows.shape[0] % N_JOINTS
     if extra:
         _emit(

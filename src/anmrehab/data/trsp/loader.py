@@ -105,7 +105,12 @@ def locate(path) -> tuple[Path, Path]:
 
 
 def _children(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith("."))
+    try:
+        return sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith("."))
+    except OSError as exc:
+        raise DatasetError(
+            f"{folder}: cannot be read ({exc.strerror}); check its permissions"
+        ) from None
 
 
 def load_dataset(path, *, strict: bool = True) -> Dataset:

@@ -96,7 +96,7 @@ def learn(
         if missing:
             raise click.UsageError(f"missing {', '.join(missing)} (or use --resume DIR)")
         params = None if init is not None else apply_sets(sets, default_params(kind))
-        check_output(out, COMMAND, force=force)
+        check_output(out, COMMAND, force=force, inputs=[input_path, target_path, init])
     else:
         check_resume(resume, COMMAND)
     console = make_console(stderr=True)

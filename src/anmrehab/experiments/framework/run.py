@@ -24,6 +24,7 @@ from anmrehab.experiments.framework.chain import time_per_unit
 from anmrehab.experiments.framework.folder import begin, finish, open_folder
 from anmrehab.experiments.framework.plan import RunPlan
 from anmrehab.experiments.framework.store import run_specs
+from anmrehab.folders import note_written, release
 from anmrehab.resources import LONG_WORK_S, check_memory, check_time
 
 __all__ = ["Outcome", "check_plan_fits", "check_plan_time", "reproduce_plan", "run_plan"]
@@ -154,6 +155,8 @@ def run_plan(
 
         written = report(plan.out, sections, manifest, finish=hook)
         manifest = finished[-1] if finished else hook()
+    note_written(plan.out, plan.command)
+    release(plan.out)
     return Outcome(plan, records, sections, manifest, executed, written)
 
 

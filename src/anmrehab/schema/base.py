@@ -454,6 +454,8 @@ def describe_error(err: dict, annotation=None, names=()) -> str:
         return f"is not valid JSON ({ctx.get('error', 'malformed')})"
     if t == "recursion_loop":
         return "nests too deeply"
+    if t == "value_error":  # a rule between fields: its own words
+        return str(ctx.get("error", err.get("msg", ""))).removeprefix("Value error, ")
     msg = err.get("msg", t)
     return msg[:1].lower() + msg[1:]
 
@@ -499,7 +501,7 @@ def message(exc: ValidationError, label: str, annotations: dict, *, root: str | 
     else:
         what = describe_error(err, annotation, names)
     got = ""
-    if err["type"] not in ("missing", "json_invalid") and "input" in err:
+    if err["type"] not in ("missing", "json_invalid", "value_error") and "input" in err:
         got = f", got {show(err['input'])}"
     more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
     return f"{name} {what}{got}{near_miss(err, annotation, names)}{more}".strip()

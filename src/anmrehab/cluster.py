@@ -10,7 +10,9 @@ one line, exit status 2), within the bounds below:
   :data:`~anmrehab.scheduler.CONNECT_TIMEOUT_S`:
   nothing listening, a silent listener, an HTTP server (it waits for a request) and a server
   that sends a banner of its own (which Dask would read as a message length) are told apart
-  and refused. (A ``tls://`` address is only connected to; Dask checks its certificates.)
+  and refused. Then Dask's own identity call, within the same time, must answer "Scheduler":
+  a worker's address, a ``tls://`` address without Dask's TLS settings and a plain scheduler
+  given as ``tls://`` (the handshake fails) are each one line (Dask would raise after 15 s).
 - **No workers.** The scheduler must have a worker within :data:`WORKER_TIMEOUT_S`.
 - **Workers without anmrehab, or with another version.** Every worker is asked for
   ``anmrehab.__version__`` (by the standard library's ``pkgutil.resolve_name``, which needs
@@ -25,8 +27,10 @@ one line, exit status 2), within the bounds below:
 
 from __future__ import annotations
 
+import asyncio
 import logging
 import pkgutil
+import ssl
 import time
 
 from anmrehab import __version__
@@ -68,6 +72,65 @@ def _distributed():
             'pip install "anmrehab[dask]"'
         ) from None
     return distributed
+
+
+def identify(distributed, address: str, timeout: float) -> None:
+    """Ask the server at ``address`` who it is (Dask's ``identity`` call, with the TLS settings
+    of Dask's configuration for ``tls://``), within ``timeout`` seconds; refuse anything but
+    a scheduler with a :class:`ClusterError` that says what is there."""
+    where = f"--scheduler {address}"
+
+    async def ask():
+        args = distributed.security.Security().get_connection_args("client")
+        comm = await distributed.comm.connect(address, timeout=timeout, **args)
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            return await comm.read()
+        finally:
+            await comm.close()
+
+    try:
+        reply = asyncio.run(asyncio.wait_for(ask(), timeout))
+    except TypeError as exc:
+        if "ssl_context" not in str(exc):
+            raise ClusterError(f"{where}: Dask could not connect ({exc})") from None
+        raise ClusterError(
+            f"{where}: tls:// needs Dask's TLS settings (distributed.comm.tls: the CA file and "
+            f"the client's certificate and key), and none are set; set them, or give the "
+            f"tcp:// address `dask scheduler` prints"
+        ) from None
+    except ssl.SSLError as exc:
+        raise ClusterError(
+            f"{where}: the TLS handshake failed ({exc.reason or exc}); a scheduler without TLS "
+            f"is reached at tcp://, a TLS one with its certificates set in Dask's configuration"
+        ) from None
+    except distributed.comm.CommClosedError as exc:
+        if not address.startswith("tls://"):
+            raise ClusterError(
+                f"{where}: the server closed the connection to Dask's identity call "
+                f"({type(exc).__name__}); give the address `dask scheduler` prints"
+            ) from None
+        raise ClusterError(
+            f"{where}: the TLS handshake failed (the server there may not speak TLS: a "
+            f"scheduler without TLS is reached at tcp://HOST:PORT)"
+        ) from None
+    except (OSError, TimeoutError) as exc:
+        raise ClusterError(
+            f"{where}: no answer to Dask's identity call within {timeout:g} s "
+            f"({type(exc).__name__}); give the address `dask scheduler` prints"
+        ) from None
+    kind = reply.get("type") if isinstance(reply, dict) else None
+    if kind != "Scheduler":
+        what = f"a Dask {str(kind).lower()}'s" if kind else "not a Dask scheduler's"
+        its = (
+            f" (its scheduler is {reply['scheduler']})"
+            if isinstance(reply, dict) and (reply.get("scheduler"))
+            else ""
+        )
+        raise ClusterError(
+            f"{where}: this is {what} address, not the scheduler's{its}; give the address "
+            f"`dask scheduler` prints"
+        )
 
 
 class _Quiet:
@@ -140,6 +203,7 @@ class DaskExecutor:
         probe(address, connect_timeout)
         self._quiet = _Quiet().__enter__()
         try:
+            identify(distributed, address, connect_timeout)
             try:
                 self._client = distributed.Client(
                     address, timeout=f"{connect_timeout}s", set_as_default=False

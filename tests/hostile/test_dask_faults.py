@@ -5,12 +5,17 @@ stop the run at all.
 The cluster is real (``dask scheduler`` and ``dask worker`` processes, each in a session of
 its own so that it can be killed whole); the reproduction runs in this process, with the
 executor's time limits shortened.
+
+A fault before any run is refused in one line. A fault mid-run comes after the progress lines
+a log gets every 10 s (however slow the machine, there may be some): its error is the last
+line, and the time it takes is counted from the fault, not from the start of the run.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -114,29 +119,44 @@ def straight(tmp_path_factory):
     return {p.name: p.read_bytes() for p in out.glob("*.csv")}
 
 
-def _refused(argv, capsys, expect, *, within: float):
+#: A progress line of a reproduction in a log (``anmrehab: runs 3/32, …``).
+PROGRESS = re.compile(r"^anmrehab: runs \d+/\d+, ")
+
+
+def _refused(argv, capsys, expect, *, within: float, since=None):
+    """Run ``argv``: exit 2 with the error ``expect`` as the last stderr line, within
+    ``within`` seconds of the start (or of ``since["t"]``, the moment of a fault mid-run);
+    before it only progress lines (none at all when there is no ``since``)."""
     t0 = time.monotonic()
     code, _, err = run_cli(argv, capsys)
+    done = time.monotonic()
     lines = err.splitlines()
-    assert code == 2 and len(lines) == 1, err
-    assert lines[0].startswith("anmrehab: error: ") and expect in lines[0], lines[0]
+    assert code == 2 and lines, err
+    *before, last = lines
+    assert last.startswith("anmrehab: error: ") and expect in last, last
     assert "Traceback" not in err
-    assert time.monotonic() - t0 < within, f"took {time.monotonic() - t0:.1f} s"
-    return lines[0]
+    if since is None:
+        assert not before, err
+    else:
+        assert all(PROGRESS.match(ln) for ln in before), err
+        t0 = since["t"]
+    assert done - t0 < within, f"took {done - t0:.1f} s"
+    return last
 
 
 def _records(out: Path) -> int:
     return len(list((out / "runs").glob("*/*.json"))) if (out / "runs").exists() else 0
 
 
-def _when(pred, action):
-    """Run ``action`` in a thread once ``pred()`` holds."""
+def _when(pred, action, at: dict | None = None):
+    """Run ``action`` in a thread once ``pred()`` holds; ``at["t"]`` is when it ran."""
 
     def watch():
-        deadline = time.monotonic() + 120
-        while not pred() and time.monotonic() < deadline:
+        while not pred():
             time.sleep(0.02)
         action()
+        if at is not None:
+            at["t"] = time.monotonic()
 
     t = threading.Thread(target=watch, daemon=True)
     t.start()
@@ -184,8 +204,9 @@ def test_every_worker_lost_then_resume(local, tmp_path, capsys, straight):
     workers = [local.worker(), local.worker()]
     out = tmp_path / "w"
     argv = [*SMOKE, "--scheduler", local.address, "--out", out]
-    _when(lambda: _records(out) >= 3, lambda: [local.kill(w) for w in workers])
-    line = _refused(argv, capsys, "every Dask worker left the cluster", within=60)
+    fault = {}
+    _when(lambda: _records(out) >= 3, lambda: [local.kill(w) for w in workers], fault)
+    line = _refused(argv, capsys, "every Dask worker left the cluster", within=30, since=fault)
     assert "rerun the same command to resume" in line and "runs are recorded in" in line
     done = _records(out)
     assert 3 <= done < 32
@@ -201,8 +222,11 @@ def test_scheduler_lost_then_resume(tmp_path, capsys, straight):
         first.worker()
         out = tmp_path / "w"
         argv = [*SMOKE, "--scheduler", first.address, "--out", out]
-        _when(lambda: _records(out) >= 3, lambda: first.kill(first.scheduler))
-        line = _refused(argv, capsys, "lost the connection to the Dask scheduler", within=60)
+        fault = {}
+        _when(lambda: _records(out) >= 3, lambda: first.kill(first.scheduler), fault)
+        line = _refused(
+            argv, capsys, "lost the connection to the Dask scheduler", within=30, since=fault
+        )
         assert "rerun the same command to resume" in line
     finally:
         first.close()
@@ -237,3 +261,24 @@ def test_a_replaced_worker_still_completes(local, tmp_path, capsys, straight):
     assert code == 0, err
     assert "Traceback" not in err and "32 runs" in stdout
     _same_tables(out, straight)
+
+
+def _worker_address(local) -> str:
+    with distributed.Client(local.address, timeout="10s", set_as_default=False) as c:
+        return next(iter(c.scheduler_info()["workers"]))
+
+
+def test_a_workers_address(local, tmp_path, capsys):
+    local.worker()
+    argv = [*SMOKE, "--scheduler", _worker_address(local), "--out", tmp_path / "w"]
+    line = _refused(argv, capsys, "this is a Dask worker's address, not the scheduler's", within=30)
+    assert local.address in line
+    assert not (tmp_path / "w").exists()
+
+
+def test_tls_at_a_plain_scheduler(local, tmp_path, capsys):
+    local.worker()
+    argv = [*SMOKE, "--scheduler", local.address.replace("tcp://", "tls://"), "--out",
+            tmp_path / "w"]  # fmt: skip
+    _refused(argv, capsys, "tls:// needs Dask's TLS settings", within=30)
+    assert not (tmp_path / "w").exists()

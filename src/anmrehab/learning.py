@@ -16,11 +16,14 @@ a history identical to an uninterrupted run.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
 import math
+import os
 import platform
+import shutil
 import signal
 import threading
 import time
@@ -35,7 +38,7 @@ from anmrehab.anm.memory import memory_estimate
 from anmrehab.atomic import atomic_write_json, atomic_write_text
 from anmrehab.data.reading import check_input_file
 from anmrehab.data.trajectory import Trajectory, read_csv, write_csv
-from anmrehab.errors import CheckpointError, OptionError
+from anmrehab.errors import CheckpointError, OptionError, WriteError
 from anmrehab.folders import check_output, check_resume, make_output, note_written, release
 from anmrehab.metrics import improvement_rate
 from anmrehab.report.plots import plot_learning
@@ -362,6 +365,17 @@ def resume_run(
     return _drive(anm, out, meta, progress, checkpoint_every, plot, estimate)
 
 
+def _undo(out: Path, existed: bool, before: set[str]) -> None:
+    """Remove what a run's first write put in ``out`` (and ``out``, if the run made it)."""
+    for name in set(os.listdir(out)) - before:
+        p = out / name
+        with contextlib.suppress(OSError):
+            shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
+    if not existed:
+        with contextlib.suppress(OSError):
+            out.rmdir()
+
+
 def _drive(
     anm: ANM,
     out: Path,
@@ -383,10 +397,18 @@ def _drive(
     def write(**kw) -> None:
         nonlocal make_folder
         estimate.check(time.perf_counter() - t0, done - start, total - done)
-        if make_folder is not None:
+        first = make_folder is not None
+        if first:
+            existed = out.exists()
+            before = set(os.listdir(out)) if existed else set()
             make_folder(out)
             make_folder = None
-        _write_outputs(out, anm, meta, **kw)
+        try:
+            _write_outputs(out, anm, meta, **kw)
+        except WriteError:
+            if first:  # the run's first files: leave the folder as it was (a full disk, say)
+                _undo(out, existed, before)
+            raise
 
     with _DeferredInterrupt() as intr:
         while done < total:

@@ -29,10 +29,10 @@ MAX_COORDINATE = 1000.0
 
 
 def _find_file(folder: Path, name: str) -> Path | None:
-    exact = folder / name
-    if exact.is_file():
-        return exact
     try:
+        exact = folder / name
+        if exact.is_file():
+            return exact
         for p in folder.iterdir():
             if p.is_file() and p.name.lower() == name.lower():
                 return p

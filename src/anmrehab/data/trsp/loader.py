@@ -86,6 +86,15 @@ def locate(path) -> tuple[Path, Path]:
         f"expected the folder that holds {DATA_FOLDER}/, the {DATA_FOLDER} folder itself, "
         f"or a folder of subject folders named {SUBJECT_GRAMMAR}"
     )
+    try:
+        return _locate(p, expected)
+    except PermissionError as exc:
+        raise DatasetError(
+            f"{exc.filename or p}: cannot be read ({exc.strerror}); check its permissions"
+        ) from None
+
+
+def _locate(p: Path, expected: str) -> tuple[Path, Path]:
     if not p.exists():
         raise DatasetError(f"{p}: no such folder; {expected}")
     if not p.is_dir():

@@ -14,7 +14,6 @@ file, hidden ones (``.git``, ``.env``) included, and no command may replace, mov
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +21,7 @@ from pathlib import Path
 from anmrehab import __version__
 from anmrehab.atomic import atomic_write_json
 from anmrehab.folders.outputs import OUTPUTS, RECORD, Output, is_ours_hidden
+from anmrehab.schema.files import ManifestHead, OwnershipRecord, parse_json
 
 __all__ = ["Contents", "contents", "owner_of", "owners_of", "write_record"]
 
@@ -30,20 +30,21 @@ MAX_RECORD_BYTES = 4_000_000
 FORMAT = 1
 
 
-def _read_record(folder: Path) -> dict[str, set[str]] | None:
-    """The record's entries by command (None: no record, or not one anmrehab wrote)."""
+def _record(folder: Path) -> OwnershipRecord | None:
+    """The folder's record, checked by its schema (None: none, or not one anmrehab wrote)."""
     path = folder / RECORD
     try:
         if not path.is_file() or path.stat().st_size > MAX_RECORD_BYTES:
             return None
-        data = json.loads(path.read_text(encoding="utf-8"))
-        owners = data["owners"]
-        return {
-            str(cmd): {e for e in info["entries"] if isinstance(e, str)}
-            for cmd, info in owners.items()
-        }
-    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return parse_json(path.read_bytes(), OwnershipRecord)
+    except (OSError, ValueError):
         return None
+
+
+def _read_record(folder: Path) -> dict[str, set[str]] | None:
+    """The record's entries by command (None: no record, or not one anmrehab wrote)."""
+    rec = _record(folder)
+    return None if rec is None else {cmd: set(o.entries) for cmd, o in rec.owners.items()}
 
 
 def _manifest_command(folder: Path) -> str | None:
@@ -51,8 +52,8 @@ def _manifest_command(folder: Path) -> str | None:
     if not man.is_file():
         return None
     try:
-        command = json.loads(man.read_text()).get("command")
-    except (OSError, ValueError, AttributeError):
+        command = parse_json(man.read_bytes(), ManifestHead).command
+    except (OSError, ValueError):
         command = None
     return str(command) if command else "an unknown anmrehab command (manifest.json)"
 
@@ -148,7 +149,5 @@ def write_record(folder: Path, command: str, entries, *, replace: bool = False) 
 
 
 def _read_info(folder: Path) -> dict:
-    try:
-        return dict(json.loads((folder / RECORD).read_text(encoding="utf-8"))["owners"])
-    except (OSError, ValueError, KeyError, TypeError):
-        return {}
+    rec = _record(folder)
+    return {} if rec is None else {cmd: o.model_dump() for cmd, o in rec.owners.items()}

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from anmrehab.errors import OptionError
-from anmrehab.schema.base import Count, Real, check_value, show
+from anmrehab.schema.base import Count, Real, Text, check_value, show, unwrap
 
 __all__ = [
     "MPL_BACKENDS",
@@ -87,6 +87,14 @@ VARIABLES: dict[str, Variable] = {
             "Seconds between two progress lines when stderr is not a terminal.",
         ),
         Variable(
+            "ANMREHAB_LOCK_DIR",
+            Text[4096],
+            None,
+            "anmrehab-locks in the temporary folder",
+            "Where the output folders' locks are (docs/folders.md); a folder every machine "
+            "writing the same network folder shares.",
+        ),
+        Variable(
             "NUMBA_NUM_THREADS",
             Count[1, 1024],
             None,
@@ -113,6 +121,11 @@ def _parse(var: Variable, raw: str):
     text = raw.strip()
     if var.name == "MPLBACKEND":
         return _backend(text)
+    if unwrap(var.annotation)[0] is str:
+        try:
+            return check_value(var.annotation, text, "")
+        except OptionError as exc:
+            raise ValueError(str(exc).split(", got ")[0]) from None
     if len(text) > 100:
         raise ValueError("is longer than 100 characters")
     number = text.replace(",", "").replace("_", "")

@@ -8,6 +8,7 @@ file                    model
 ``manifest.json``       :class:`Manifest` (a reproduction or comparison folder)
 ``runs/**/*.json``      :class:`RunRecord` (one finished run of a reproduction)
 ``SYNTHETIC.json``      :class:`SyntheticMarker` (the synthetic TRSP stand-in)
+``.anmrehab.json``      :class:`OwnershipRecord` (which entries of a folder are whose)
 checkpoint ``meta``     :class:`anmrehab.anm.checkpoint.CheckpointMeta` (beside the format)
 ======================  ===========================================================
 
@@ -32,6 +33,8 @@ from anmrehab.schema.limits import LIMITS
 
 __all__ = [
     "Manifest",
+    "ManifestHead",
+    "OwnershipRecord",
     "RunJson",
     "RunRecord",
     "StageRecord",
@@ -144,6 +147,29 @@ class SyntheticMarker(BaseModel):
     n_styles: Count[1, 1000] | None = None
     styles: dict[Text[100], Count[0, 1000]] = Field(default_factory=dict, max_length=10_000)
     note: Text[10_000] = ""
+
+
+class Owner(_Record):
+    """One command's part of an ownership record."""
+
+    entries: list[Text[255]] = Field(max_length=100_000)
+    anmrehab_version: Text[100] | None = None
+
+
+class OwnershipRecord(_Record):
+    """``.anmrehab.json``: per command, the top-level entries of the folder it wrote
+    (:mod:`anmrehab.folders.ownership`)."""
+
+    format: Count[1, 1000]
+    owners: dict[Text[200], Owner] = Field(max_length=1000)
+
+
+class ManifestHead(BaseModel):
+    """What a folder check reads of a ``manifest.json``: the command that wrote it."""
+
+    model_config = ConfigDict(strict=True, extra="allow")
+
+    command: Text[200] | None = None
 
 
 def _annotations(model) -> dict:

@@ -75,15 +75,15 @@ def test_a_trimmed_trial_is_noted_in_plan_md(box, tmp_path, capsys):
     assert json.loads((tmp_path / "P" / "plan.json").read_text())["data_warnings"]
 
 
-def test_many_stages_warn(box, tmp_path, capsys):
+def test_many_stages_warn_but_not_before_a_refusal(box, tmp_path, capsys):
     code, _, err = run_cli(
         [*_PLAN, "--stages", "1000", "--patient", "P99", "--trsp", box["trsp"], "--out",
          tmp_path / "P"],
         capsys,
     )  # fmt: skip
     lines = err.splitlines()
-    assert code == 2 and len(lines) == 2, err  # the warning, then the unknown patient
-    assert "--stages 1000: the plan learns 1001 stages" in lines[0] and "P99" in lines[1]
+    assert code == 2 and len(lines) == 1, err  # the refusal alone: the warning is dropped
+    assert "P99" in lines[0] and "--stages" not in lines[0]
 
 
 def test_a_cut_record_is_run_again_and_counted(tmp_path, capsys):
@@ -116,13 +116,17 @@ def test_progress_goes_to_stderr_in_a_log(box, tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("ANMREHAB_PROGRESS_INTERVAL", "0")
     code, out, err = run_cli(
         ["learn", "--input", box["W"], "--target", box["W2"], "--task", "cartesian",
-         "--cycles", "3", "--set", "n_subnets=2", "--set", "neurons_per_subnet=6",
+         "--cycles", "80", "--set", "n_subnets=2", "--set", "neurons_per_subnet=6",
          "--no-plot", "--out", tmp_path / "r"],
         capsys,
     )  # fmt: skip
     assert code == 0, err
     lines = [x for x in err.splitlines() if x.startswith("anmrehab: learn: cycle")]
-    assert [x.split()[3] for x in lines] == ["1/3,", "2/3,", "3/3,"], err
+    # the display starts once the time estimate is made (at most 50 cycles or 0.3 s in),
+    # then counts every cycle to the last
+    counts = [int(x.split()[3].split("/")[0]) for x in lines]
+    assert counts and counts == list(range(counts[0], 81)) and counts[0] <= 50, err
+    assert all(x.split()[3].endswith("/80,") for x in lines), err
     assert "best DTW" in lines[0] and "elapsed" in lines[0] and "anmrehab:" not in out
     code, out, err = run_cli(
         ["reproduce", "world", "--scale", "smoke", "--seeds", "1", "--workers", "1",

@@ -6,6 +6,10 @@
 - **Hypothesis** runs derandomised in CI: with ``CI`` set (``.ci/run`` sets it) the ``ci``
   profile is loaded, whose examples follow from each test alone; ``HYPOTHESIS_PROFILE``
   chooses a profile by name.
+- **A fast default, the whole suite with** ``--full``. ``python -m pytest`` runs every test
+  but the slow ones (:data:`SLOW`: real clusters, other processes and users, a browser, whole
+  plans), marked ``slow``; ``python -m pytest --full`` (the README's command, and
+  ``.ci/run``'s) runs them all. ``-m`` chooses by marker as usual.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+import pytest
 from hypothesis import settings
 
 
@@ -51,3 +56,69 @@ def pytest_report_header(config):
         f"hypothesis profile: {PROFILE}",
         f"numba cache: {os.environ['NUMBA_CACHE_DIR']}",
     ]
+
+
+#: The slow tests (the beginnings of node ids: a module, or a test's name), in one
+#: place so that marking them touches no test module. A pattern that matches no test fails the
+#: run, so that a renamed test cannot leave the list unseen.
+SLOW = (
+    "tests/hostile/test_dask_faults.py",  # real Dask clusters, faults mid-run
+    "tests/hostile/test_processes.py",  # processes of their own: kill -9, signals
+    "tests/hostile/test_nonroot.py",  # subprocesses as the user nobody
+    "tests/hostile/test_system.py::test_unreadable_data_is_one_line_as_another_user",
+    "tests/hostile/test_folders.py::test_as_another_user",
+    "tests/hostile/test_folders.py::test_force_writes_beside_the_users_files_and_keeps_them",
+    "tests/hostile/test_completes.py::test_a_plan_is_written_whole",
+    "tests/hostile/test_completes.py::test_a_trimmed_trial_is_noted_in_plan_md",
+    "tests/report/test_reports_browser.py",  # Chromium
+    "tests/rehab/test_plan_browser.py",
+    "tests/rehab/test_plan.py",  # whole plans, learned
+    "tests/rehab/test_robot_stage.py::test_a_stage_outside_the_patients_range_is_refused",
+    "tests/test_parallel.py::test_serial_processes_and_dask_give_identical_tables",
+    "tests/experiments/test_toronto.py::test_smoke_writes_every_table_labelled_synthetic",
+    "tests/experiments/test_cli.py::test_smoke_writes_every_file",
+    "tests/experiments/test_resume.py::test_resume_after_sigkill_equals_uninterrupted",
+    "tests/test_learning.py::test_learn_module_runs_as_script",
+)
+
+
+def pytest_addoption(parser):
+    parser.addoption(
+        "--full",
+        action="store_true",
+        help="run the slow tests too: the whole suite, as .ci/run does",
+    )
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers",
+        "slow: a test of seconds to a minute (real processes, clusters, a browser); "
+        "run with --full",
+    )
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark :data:`SLOW`; without ``--full`` (or ``-m``) leave the slow tests out."""
+    seen = set()
+    for item in items:
+        for pattern in SLOW:
+            if item.nodeid.startswith(pattern):
+                item.add_marker(pytest.mark.slow)
+                seen.add(pattern)
+    whole_run = not config.option.file_or_dir and not config.getoption("-k")
+    unseen = [p for p in SLOW if p not in seen]
+    if unseen and whole_run:
+        raise pytest.UsageError(f"tests/conftest.py SLOW names no test: {unseen}")
+    if config.getoption("--full") or config.getoption("-m"):
+        return
+    slow = [i for i in items if i.get_closest_marker("slow")]
+    if slow:
+        config.hook.pytest_deselected(items=slow)
+        items[:] = [i for i in items if not i.get_closest_marker("slow")]
+
+
+def pytest_report_collectionfinish(config, start_path, items):
+    if not config.getoption("--full") and not config.getoption("-m"):
+        return ["the slow tests are left out: run with --full for the whole suite"]
+    return []

@@ -9,7 +9,8 @@
 - **A fast default, the whole suite with** ``--full``. ``python -m pytest`` runs every test
   but the slow ones (:data:`SLOW`: real clusters, other processes and users, a browser, whole
   plans), marked ``slow``; ``python -m pytest --full`` (the README's command, and
-  ``.ci/run``'s) runs them all. ``-m`` chooses by marker as usual.
+  ``.ci/run``'s) runs them all. Tests named on the command line run whatever they are, and
+  ``-m`` chooses by marker as usual.
 """
 
 from __future__ import annotations
@@ -110,8 +111,8 @@ def pytest_collection_modifyitems(config, items):
     unseen = [p for p in SLOW if p not in seen]
     if unseen and whole_run:
         raise pytest.UsageError(f"tests/conftest.py SLOW names no test: {unseen}")
-    if config.getoption("--full") or config.getoption("-m"):
-        return
+    if config.getoption("--full") or config.getoption("-m") or config.option.file_or_dir:
+        return  # the whole suite, a marker expression, or the tests named: as asked
     slow = [i for i in items if i.get_closest_marker("slow")]
     if slow:
         config.hook.pytest_deselected(items=slow)
@@ -119,6 +120,7 @@ def pytest_collection_modifyitems(config, items):
 
 
 def pytest_report_collectionfinish(config, start_path, items):
-    if not config.getoption("--full") and not config.getoption("-m"):
+    opts = config.option
+    if not (config.getoption("--full") or config.getoption("-m") or opts.file_or_dir):
         return ["the slow tests are left out: run with --full for the whole suite"]
     return []

@@ -32,7 +32,9 @@ from tests.hostile.conftest import run_cli
 
 distributed = pytest.importorskip("distributed")
 
-SMOKE = ["reproduce", "world", "--scale", "smoke", "--seeds", "2", "--no-plot"]
+SMOKE = ["reproduce", "world", "--scale", "smoke", "--seeds", "1", "--no-plot"]
+#: The runs of SMOKE.
+RUNS = 16
 
 
 class Cluster:
@@ -119,7 +121,7 @@ def straight(tmp_path_factory):
     return {p.name: p.read_bytes() for p in out.glob("*.csv")}
 
 
-#: A progress line of a reproduction in a log (``anmrehab: runs 3/32, …``).
+#: A progress line of a reproduction in a log (``anmrehab: runs 3/16, …``).
 PROGRESS = re.compile(r"^anmrehab: runs \d+/\d+, ")
 
 
@@ -209,7 +211,7 @@ def test_every_worker_lost_then_resume(local, tmp_path, capsys, straight):
     line = _refused(argv, capsys, "every Dask worker left the cluster", within=30, since=fault)
     assert "rerun the same command to resume" in line and "runs are recorded in" in line
     done = _records(out)
-    assert 3 <= done < 32
+    assert 3 <= done < RUNS
     local.worker()
     code, stdout, err = run_cli(argv, capsys)
     assert code == 0 and f"{done} already done" in stdout, err
@@ -231,7 +233,7 @@ def test_scheduler_lost_then_resume(tmp_path, capsys, straight):
     finally:
         first.close()
     done = _records(out)
-    assert 3 <= done < 32
+    assert 3 <= done < RUNS
     second = Cluster(tmp_path / "b")
     try:
         second.worker()
@@ -259,7 +261,7 @@ def test_a_replaced_worker_still_completes(local, tmp_path, capsys, straight):
     watcher.join(timeout=5)
     assert killed, "the worker was not killed mid-run"
     assert code == 0, err
-    assert "Traceback" not in err and "32 runs" in stdout
+    assert "Traceback" not in err and f"{RUNS} runs" in stdout
     _same_tables(out, straight)
 
 

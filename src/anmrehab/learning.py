@@ -19,7 +19,6 @@ from __future__ import annotations
 import contextlib
 import csv
 import io
-import json
 import math
 import os
 import platform
@@ -41,9 +40,10 @@ from anmrehab.data.trajectory import Trajectory, read_csv, write_csv
 from anmrehab.errors import CheckpointError, OptionError, WriteError
 from anmrehab.folders import check_output, check_resume, make_output, note_written, release
 from anmrehab.metrics import improvement_rate
+from anmrehab.provenance import collect
 from anmrehab.report.plots import plot_learning
 from anmrehab.resources import check_memory, check_time
-from anmrehab.schema.files import RunJson, read_json
+from anmrehab.schema.files import RunJson, parse_json, read_json
 from anmrehab.tasks import make_task
 
 __all__ = ["COMMAND", "RunResult", "check_fits", "default_params", "learn_run", "resume_run"]
@@ -163,11 +163,14 @@ def _init_params(init, kind: str, task) -> ANMParams:
         )
     except ValueError as exc:
         raise CheckpointError(f"--init {init}: {exc}") from None
-    stored = ANMParams.from_dict(read_meta(init)["params"])
-    beside = Path(init).parent / RUN_JSON
     try:
-        saved_kind = json.loads(beside.read_text()).get("task") if beside.is_file() else None
-    except (OSError, ValueError, AttributeError):
+        stored = ANMParams.from_dict(read_meta(init)["params"])
+    except OptionError as exc:
+        raise CheckpointError(f"--init {init}: the checkpoint's parameters: {exc}") from None
+    beside = Path(init).parent / RUN_JSON
+    try:  # the kind of task the checkpoint's run learned, if its run.json says
+        saved_kind = parse_json(beside.read_bytes(), RunJson).task if beside.is_file() else None
+    except (OSError, ValueError):
         saved_kind = None
     if saved_kind not in (None, kind):
         why = f"a {saved_kind} run, by the {RUN_JSON} beside it"
@@ -312,6 +315,11 @@ def learn_run(
             "platform": platform.platform(),
             "processor": platform.machine(),
         },
+        "provenance": collect(
+            f"{COMMAND} --input {Path(input_path).name} --target {Path(target_path).name} "
+            f"--task {kind} --seed {seed} --cycles {int(cycles)} --out DIR",
+            [seed],
+        ).to_dict(),
     }
     estimate = _Estimate(f"learning {cycles:,} cycles", go_ahead, checked)
     return _drive(anm, out, meta, progress, checkpoint_every, plot, estimate, make_output)

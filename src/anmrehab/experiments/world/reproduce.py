@@ -11,18 +11,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from anmrehab.experiments import adaptive, cross_task, perpetual, transfer
 from anmrehab.experiments.framework.plan import RunPlan, seed_list
 from anmrehab.experiments.framework.run import Outcome, reproduce_plan
-from anmrehab.experiments.framework.store import run_specs
 from anmrehab.experiments.scales import SCALES, WorldScale
-from anmrehab.experiments.world import N_POINTS
+from anmrehab.experiments.world import adaptive, cross_task, perpetual, transfer
+from anmrehab.experiments.world.movements import N_POINTS
 from anmrehab.report.document import (
     MORE_COLUMNS,
     OURS_AND_PAPER,
     Report,
     dtw_note,
-    machine_line,
     params_lines,
     runs_line,
     seeds_phrase,
@@ -37,7 +35,6 @@ __all__ = [
     "plan",
     "reproduce_world",
     "results",
-    "run",
     "write_report",
 ]
 
@@ -48,9 +45,17 @@ COMMAND = "anmrehab reproduce world"
 
 def plan(scale: str | WorldScale, seeds: int, out: str | Path) -> RunPlan:
     """Every run of Tables 3–11 at ``scale`` for seeds ``0 .. seeds − 1``."""
-    sc = SCALES.get_scale(scale)
+    sc = SCALES.get_scale("world", scale)
     seed_ids = seed_list(seeds)
-    p = RunPlan(COMMAND, Path(out), sc, seed_ids, sc.params(), identity={"dataset": "world"})
+    p = RunPlan(
+        COMMAND,
+        Path(out),
+        sc,
+        seed_ids,
+        sc.params(),
+        identity={"dataset": "world"},
+        options={"scale": sc.name, "seeds": len(seed_ids)},
+    )
     for mod in EXPERIMENTS:
         p.specs += mod.specs(sc, seed_ids)
     return p
@@ -59,12 +64,6 @@ def plan(scale: str | WorldScale, seeds: int, out: str | Path) -> RunPlan:
 def results(p: RunPlan, records: dict) -> list:
     """The tables and figures of every experiment (``ExperimentResult`` per experiment)."""
     return [mod.tables(records, p.scale, p.seeds) for mod in EXPERIMENTS]
-
-
-def run(p: RunPlan, executor, progress=None) -> dict[str, dict]:
-    """Execute every run of ``p`` not yet recorded in its folder; return all records (no
-    manifest, no tables: :func:`reproduce_world` does the whole reproduction)."""
-    return run_specs(p.specs, executor, p.store, progress, priority=p.priority)
 
 
 def header_lines(manifest: dict) -> list[str]:
@@ -78,7 +77,6 @@ def header_lines(manifest: dict) -> list[str]:
         f"({sc.get('description', '')}), {seeds_phrase(seeds)}.",
         f"- Command: `{COMMAND} --scale {sc.get('name', '?')} --seeds "
         f"{len(seeds)} --out DIR`; executor: {inv.get('executor', '?')}.",
-        machine_line(manifest),
         runs_line(manifest, "learning cycles"),
         f"- Cycle counts: Table 3 runs {sc.get('perpetual_cycles')} cycles, read at "
         f"{sc.get('report_cycle')}; adaptive stages {sc.get('adaptive_cycles')} cycles each; "

@@ -6,6 +6,8 @@
 - **Hypothesis** runs derandomised in CI: with ``CI`` set (``.ci/run`` sets it) the ``ci``
   profile is loaded, whose examples follow from each test alone; ``HYPOTHESIS_PROFILE``
   chooses a profile by name.
+- **Shared fixtures**: ``cli`` (the command line in this process, :func:`tests.helpers.run_cli`
+  bound to ``capsys``) and ``tiny_trsp`` (the tiny synthetic TRSP tree, made once a run).
 - **A fast default, the whole suite with** ``--full``. ``python -m pytest`` runs every test
   but the slow ones (:data:`SLOW`: real clusters, other processes and users, a browser, whole
   plans), marked ``slow``; ``python -m pytest --full`` (the README's command, and
@@ -124,3 +126,22 @@ def pytest_report_collectionfinish(config, start_path, items):
     if not (config.getoption("--full") or config.getoption("-m") or opts.file_or_dir):
         return ["the slow tests are left out: run with --full for the whole suite"]
     return []
+
+
+@pytest.fixture
+def cli(capsys):
+    """``cli(*argv) -> (exit status, stdout, stderr)``: ``anmrehab ARGV`` in this process."""
+    from tests.helpers import run_cli
+
+    return lambda *argv: run_cli(argv, capsys)
+
+
+@pytest.fixture(scope="session")
+def tiny_trsp(tmp_path_factory):
+    """The tiny synthetic TRSP stand-in (seed 0, ``trsp synth --profile tiny``), made once a
+    run; tests that change it work on a copy."""
+    from anmrehab.data.trsp.synth import write_synthetic
+
+    root = tmp_path_factory.mktemp("tiny_trsp")
+    write_synthetic(root, seed=0, profile="tiny")
+    return root

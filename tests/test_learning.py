@@ -11,6 +11,7 @@ import pytest
 
 from anmrehab.cli import main
 from anmrehab.learning import learn_run, resume_run
+from tests.helpers import run_cli
 
 PARAMS = dict(n_subnets=4, neurons_per_subnet=6, n_high_level=4, block=4)
 
@@ -119,10 +120,7 @@ def test_transfer_with_init_records_carry_over(tmp_path, files):
 
 
 def _cli(capsys, *args):
-    with pytest.raises(SystemExit) as ex:
-        main(list(args))
-    out = capsys.readouterr()
-    return ex.value.code, out.out, out.err
+    return run_cli(args, capsys)
 
 
 def test_cli_learn_prints_best_constant(tmp_path, files, capsys):

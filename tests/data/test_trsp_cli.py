@@ -5,38 +5,24 @@ import json
 import pandas as pd
 import pytest
 
-from anmrehab.cli import main
-
-
-def run(argv, capsys):
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
+from tests.helpers import run_cli
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    root = tmp_path_factory.mktemp("trsp")
-    from anmrehab.data.trsp.synth import write_synthetic
-
-    write_synthetic(root, seed=0, profile="tiny")
-    return root
+def tiny(tiny_trsp):
+    return tiny_trsp
 
 
 def test_synth_then_info(tmp_path, capsys):
-    code, out, _ = run(["trsp", "synth", "--out", str(tmp_path), "--seed", "2",
+    code, out, _ = run_cli(["trsp", "synth", "--out", str(tmp_path), "--seed", "2",
                         "--profile", "tiny"], capsys)  # fmt: skip
     assert code == 0 and "SYNTHETIC DATA" in out
-    code, out, err = run(["trsp", "info", str(tmp_path)], capsys)
+    code, out, err = run_cli(["trsp", "info", str(tmp_path)], capsys)
     assert code == 0
     assert "SYNTHETIC DATA" in out and "seed 2" in out
     assert "H02: Rch_Fwr_Bck_R, Rch_Sd2Sd_Bck_R" in out
     assert "warnings: none" in out
-    code, _, err = run(["trsp", "synth", "--out", str(tmp_path), "--profile", "tiny"], capsys)
+    code, _, err = run_cli(["trsp", "synth", "--out", str(tmp_path), "--profile", "tiny"], capsys)
     assert code == 2 and err.startswith("anmrehab: error:") and "--force" in err
     assert err.count("\n") == 1
 
@@ -47,7 +33,7 @@ def test_info_reports_warnings(tmp_path, capsys):
     (trial / "Joint_Positions.csv").write_text("0,0,0\n" * 30)
     (trial / "Labels.csv").write_text("1\n")
     (tmp_path / "data_new" / "H01" / "Rch_Wave_L").mkdir()
-    code, out, _ = run(["trsp", "info", str(tmp_path)], capsys)
+    code, out, _ = run_cli(["trsp", "info", str(tmp_path)], capsys)
     assert code == 0
     assert "SYNTHETIC" not in out
     assert "not a multiple of 25" in out and "'Rch_Wave_L' is not a task name" in out
@@ -72,14 +58,14 @@ def test_info_reports_warnings(tmp_path, capsys):
 def test_bad_input_is_one_line_exit_2(argv, tiny, tmp_path, capsys):
     argv = [a.format(tiny=tiny, out=tmp_path / "o") for a in argv]
     (tmp_path / "o").mkdir()
-    code, _, err = run(argv, capsys)
+    code, _, err = run_cli(argv, capsys)
     assert code == 2
     assert err.startswith("anmrehab: error:") and err.count("\n") == 1
 
 
 def test_cluster_outputs(tiny, tmp_path, capsys):
     out_dir = tmp_path / "out"
-    code, out, _ = run(["trsp", "cluster", str(tiny), "--out", str(out_dir)], capsys)
+    code, out, _ = run_cli(["trsp", "cluster", str(tiny), "--out", str(out_dir)], capsys)
     assert code == 0 and "SYNTHETIC DATA" in out
     first = (out_dir / "clusters.csv").read_text().splitlines()[0]
     assert first.startswith("# SYNTHETIC DATA")
@@ -95,7 +81,7 @@ def test_match_outputs(tiny, tmp_path, capsys):
     out_dir = tmp_path / "out"
     argv = ["trsp", "match", str(tiny), "--movement", "sd2sd_bck", "--side", "L", "--out",
             str(out_dir)]  # fmt: skip
-    code, out, _ = run(argv, capsys)
+    code, out, _ = run_cli(argv, capsys)
     assert code == 0 and "SYNTHETIC DATA" in out
     csv = out_dir / "match_Sd2Sd_Bck_L_euclidean.csv"
     assert csv.read_text().startswith("# SYNTHETIC DATA")
@@ -108,7 +94,7 @@ def test_match_outputs(tiny, tmp_path, capsys):
 
 def test_match_writes_all_four_matrices_by_default(tiny, tmp_path, capsys):
     out_dir = tmp_path / "all"
-    code, out, _ = run(["trsp", "match", str(tiny), "--out", str(out_dir)], capsys)
+    code, out, _ = run_cli(["trsp", "match", str(tiny), "--out", str(out_dir)], capsys)
     assert code == 0
     tasks = ["Fwr_Bck_L", "Fwr_Bck_R", "Sd2Sd_Bck_L", "Sd2Sd_Bck_R"]
     for t in tasks:
@@ -116,8 +102,9 @@ def test_match_writes_all_four_matrices_by_default(tiny, tmp_path, capsys):
         assert (out_dir / f"heatmap_{t}_euclidean.png").is_file(), t
         assert f"{t}: nearest healthy LnFwr movement" in out
     # --side narrows it to one arm, both movements
-    code, out, _ = run(["trsp", "match", str(tiny), "--side", "r", "--out", str(tmp_path / "r")],
-                       capsys)  # fmt: skip
+    code, out, _ = run_cli(
+        ["trsp", "match", str(tiny), "--side", "r", "--out", str(tmp_path / "r")], capsys
+    )
     assert code == 0
     assert sorted(p.name for p in (tmp_path / "r").glob("match_*.csv")) == [
         "match_Fwr_Bck_R_euclidean.csv",
@@ -132,6 +119,6 @@ def test_info_lists_a_subject_with_no_readable_trial(tiny, tmp_path, capsys):
     shutil.copytree(tiny, root)
     for f in (root / "data_new" / "P04").glob("*/Joint_Positions.csv"):
         f.write_text("not,a,number\n")
-    code, out, _ = run(["trsp", "info", str(root)], capsys)
+    code, out, _ = run_cli(["trsp", "info", str(root)], capsys)
     assert code == 0
     assert "unusable" in out and "P04" in out.split("unusable", 1)[1].splitlines()[0]

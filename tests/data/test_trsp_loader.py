@@ -9,7 +9,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from anmrehab.data.trsp import TRSPWarning, load_dataset, locate
-from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import DatasetError
 
 
@@ -24,10 +23,8 @@ def _write_trial(folder, frames=4, labels=None, extra_rows=0, text=None):
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    root = tmp_path_factory.mktemp("trsp")
-    write_synthetic(root, seed=0, profile="tiny")
-    return root
+def tiny(tiny_trsp):
+    return tiny_trsp
 
 
 def test_three_folder_shapes(tiny, tmp_path):

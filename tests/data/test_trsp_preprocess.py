@@ -19,7 +19,7 @@ from anmrehab.data.trsp import (
     segment_repetitions,
 )
 from anmrehab.data.trsp.constants import JOINT_INDEX
-from anmrehab.data.trsp.synth import plan, synth_trial, write_synthetic
+from anmrehab.data.trsp.synth import plan, synth_trial
 
 
 def _as_trial(st):
@@ -30,10 +30,8 @@ def _as_trial(st):
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    root = tmp_path_factory.mktemp("trsp")
-    write_synthetic(root, seed=0, profile="tiny")
-    return load_dataset(root)
+def tiny(tiny_trsp):
+    return load_dataset(tiny_trsp)
 
 
 def test_endpoint_is_the_moving_hand():

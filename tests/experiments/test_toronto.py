@@ -6,32 +6,18 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from anmrehab.cli import main
 from anmrehab.experiments.framework.chain import execute
 from anmrehab.experiments.framework.history import stage_history
 from anmrehab.experiments.paper import paper_values
 from anmrehab.experiments.scales import SCALES
 from anmrehab.experiments.toronto.data import load_or_synthesize, prepare
 from anmrehab.experiments.toronto.reproduce import plan
-
-
-def run(argv, capsys):
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
+from tests.helpers import run_cli
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    root = tmp_path_factory.mktemp("trsp")
-    from anmrehab.data.trsp.synth import write_synthetic
-
-    write_synthetic(root, seed=0, profile="tiny")
-    return root
+def tiny(tiny_trsp):
+    return tiny_trsp
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +30,7 @@ def test_smoke_writes_every_table_labelled_synthetic(tiny, tmp_path, capsys):
     out = tmp_path / "t"
     args = ["reproduce", "toronto", "--scale", "smoke", "--seeds", "1", "--workers", "1",
             "--trsp", str(tiny), "--out", str(out)]  # fmt: skip
-    code, stdout, err = run(args, capsys)
+    code, stdout, err = run_cli(args, capsys)
     assert code == 0, err
     assert "report.md" in stdout and "SYNTHETIC DATA" in err
     ids = [f"table{i}" for i in (*range(12, 21), 22, 23, 24, 25)]
@@ -79,15 +65,15 @@ def test_smoke_writes_every_table_labelled_synthetic(tiny, tmp_path, capsys):
     assert man["command"] == "anmrehab reproduce toronto" and man["synthetic"] is True
     assert man["settings"]["dataset"] == "toronto" and man["status"] == "done"
     # the same command again resumes (nothing to run); other settings are refused
-    code, stdout, _ = run(args, capsys)
+    code, stdout, _ = run_cli(args, capsys)
     assert code == 0 and "0 run now" in stdout
-    code, _, err = run([*args[:5], "2", *args[6:]], capsys)
+    code, _, err = run_cli([*args[:5], "2", *args[6:]], capsys)
     last = err.strip().splitlines()[-1]  # after the SYNTHETIC DATA line
     assert code == 2 and last.startswith("anmrehab: error:") and "other settings" in last
 
 
 def test_bad_scale_is_one_line(capsys, tmp_path):
-    code, _, err = run(["reproduce", "toronto", "--scale", "papr", "--out", str(tmp_path)],
+    code, _, err = run_cli(["reproduce", "toronto", "--scale", "papr", "--out", str(tmp_path)],
                        capsys)  # fmt: skip
     assert code == 2 and "did you mean 'paper'" in err
 

@@ -25,22 +25,13 @@ import pytest
 
 from anmrehab.anm import ANMParams
 from anmrehab.cli import main
-from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.learning import learn_run
+from tests.helpers import run_cli
+
+__all__ = ["TINY", "box", "check_refused", "endpoints", "repro", "repro_edited", "run_cli"]
 
 #: The reduced ANM of the corpus's learning runs.
 TINY = dict(n_subnets=2, neurons_per_subnet=6, n_high_level=2, block=2)
-
-
-def run_cli(argv: list[str], capsys) -> tuple[int, str, str]:
-    """``anmrehab ARGV`` in this process: (exit status, stdout, stderr)."""
-    try:
-        main([str(a) for a in argv])
-        code = 0
-    except SystemExit as exc:
-        code = 0 if exc.code is None else exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def snapshot(*roots: Path) -> dict[str, tuple]:
@@ -91,7 +82,7 @@ def _points(n: int, scale: float = 0.2) -> str:
 
 
 @pytest.fixture(scope="session")
-def box(tmp_path_factory) -> dict[str, Path]:
+def box(tmp_path_factory, tiny_trsp) -> dict[str, Path]:
     """The corpus's data, made once (see the module docstring); cases must leave it as is."""
     root = tmp_path_factory.mktemp("hostile")
     d: dict[str, Path] = {"root": root}
@@ -154,8 +145,7 @@ def box(tmp_path_factory) -> dict[str, Path]:
     d["bad_manifest"].mkdir()
     (d["bad_manifest"] / "manifest.json").write_text('{"command": "anmrehab reproduce world", ')
     # a tiny TRSP tree, and broken copies of one trial
-    d["trsp"] = root / "trsp"
-    write_synthetic(d["trsp"], seed=0, profile="tiny")
+    d["trsp"] = tiny_trsp
     # a finished learning run (cartesian) and a checkpoint that is not one
     d["run"] = root / "run"
     learn_run(

@@ -15,7 +15,8 @@ import pytest
 from anmrehab import parallel
 from anmrehab.cli.app import COMMANDS
 from anmrehab.resources import available_cores
-from tests.hostile.conftest import check_refused, run_cli
+from tests.helpers import run_cli
+from tests.hostile.conftest import check_refused
 
 _PLAN = ["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L", "--scale",
          "smoke", "--no-plot"]  # fmt: skip

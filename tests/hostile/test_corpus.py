@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from anmrehab import cluster
+from tests.helpers import assert_family
 from tests.hostile.conftest import check_refused
 
 # ----------------------------------------------------------------------------- output paths
@@ -39,16 +40,16 @@ OUT_COMMANDS = {
 
 #: Paths that cannot be a command's output folder, and what the refusal says.
 OUT_PATHS = {
-    "file-in-the-path": ("{file}/sub", "is a file, not a folder"),
-    "a-file": ("{file}", "is a file, not a folder"),
-    "a-device-in-the-path": ("/dev/null/sub", "is a file, not a folder"),
-    "proc": ("/proc/anmrehab-hostile", "cannot create it"),
-    "300-char-name": ("{TMP}/" + "a" * 300, "255 bytes"),
-    "link-loop": ("{loop}", "symbolic link"),
-    "below-a-link-loop": ("{loop}/sub", "loop of symbolic links"),
-    "dangling-link": ("{dangling}", "symbolic link"),
-    "foreign-files": ("{foreign}", "did not write (notes.txt)"),
-    "another-commands-folder": (None, "holds the results of `anmrehab"),
+    "file-in-the-path": ("{file}/sub", ("out-file", "f.txt")),
+    "a-file": ("{file}", ("out-file", "f.txt")),
+    "a-device-in-the-path": ("/dev/null/sub", ("out-file", "/dev/null")),
+    "proc": ("/proc/anmrehab-hostile", ("out-cannot-create", "/proc")),
+    "300-char-name": ("{TMP}/" + "a" * 300, ("out-long-name", "aaaa")),
+    "link-loop": ("{loop}", ("out-link", "l1")),
+    "below-a-link-loop": ("{loop}/sub", ("out-link-loop", "l1")),
+    "dangling-link": ("{dangling}", ("out-link", "dangling")),
+    "foreign-files": ("{foreign}", ("out-foreign", "notes.txt")),
+    "another-commands-folder": (None, ("out-other-command", "")),
 }
 
 
@@ -63,31 +64,31 @@ def _cases_out():
 # ----------------------------------------------------------------------------- input files
 #: Trajectory files that must be refused, and what the refusal says.
 INPUTS = {
-    "missing": ("{TMP}/missing.csv", "no such file"),
-    "dev-zero": ("/dev/zero", "a device, not a regular file"),
-    "fifo": ("{fifo}", "a pipe, not a regular file"),
-    "empty": ("{empty}", "is empty"),
-    "only-comments": ("{blank}", "is empty"),
-    "numbers-first": ("{numbers_first}", "add a header"),
-    "no-xyz": ("{no_xyz}", "no valid header"),
-    "duplicate-column": ("{dup_column}", "no valid header"),
-    "short-row": ("{short_row}", "2 column(s)"),
-    "text-cell": ("{text_cell}", "not a number: 'five'"),
-    "underscore-1_0": ("{underscore}", "not a number: '1_0'"),
-    "fullwidth-digit": ("{fullwidth}", "not a number"),
-    "arabic-digits": ("{arabic_digits}", "not a number"),
-    "hex": ("{hex}", "not a number: '0x10'"),
-    "nan": ("{nan}", "NaN and inf"),
-    "inf": ("{inf}", "NaN and inf"),
-    "1e999": ("{overflow}", "NaN and inf"),
-    "one-point": ("{one_point}", "at least 2"),
-    "duplicate-time": ("{dup_time}", "time 0.6 does not increase (it equals"),
-    "time-goes-back": ("{back_time}", "does not increase (it is below"),
-    "not-utf8": ("{latin1}", "UTF-8"),
-    "over-the-byte-limit": ("{big_file}", "MiB"),
-    "near-float-max": ("{huge}", "too large"),
+    "missing": ("{TMP}/missing.csv", ("no-file", "missing.csv")),
+    "dev-zero": ("/dev/zero", ("not-regular", "a device")),
+    "fifo": ("{fifo}", ("not-regular", "a pipe")),
+    "empty": ("{empty}", ("empty", "empty.csv")),
+    "only-comments": ("{blank}", ("empty", "blank.csv")),
+    "numbers-first": ("{numbers_first}", ("header", "add a header")),
+    "no-xyz": ("{no_xyz}", ("header", "'a,b,c'")),
+    "duplicate-column": ("{dup_column}", ("header", "'x,x,z'")),
+    "short-row": ("{short_row}", ("columns", "line 3")),
+    "text-cell": ("{text_cell}", ("not-a-number", "'five'")),
+    "underscore-1_0": ("{underscore}", ("not-a-number", "'1_0'")),
+    "fullwidth-digit": ("{fullwidth}", ("not-a-number", "line 2")),
+    "arabic-digits": ("{arabic_digits}", ("not-a-number", "line 2")),
+    "hex": ("{hex}", ("not-a-number", "'0x10'")),
+    "nan": ("{nan}", ("not-finite", "line 3")),
+    "inf": ("{inf}", ("not-finite", "line 3")),
+    "1e999": ("{overflow}", ("not-finite", "line 3")),
+    "one-point": ("{one_point}", ("too-few", "1 point")),
+    "duplicate-time": ("{dup_time}", ("time-order", "time 0.6")),
+    "time-goes-back": ("{back_time}", ("time-order", "time 0.3")),
+    "not-utf8": ("{latin1}", ("not-utf8", "latin1.csv")),
+    "over-the-byte-limit": ("{big_file}", ("too-big", "big_file.csv")),
+    "near-float-max": ("{huge}", ("too-large", "1.7e+308")),
 }
-_MAX_ROWS = {"over-the-row-limit": ("{twenty_rows}", "more than the limit of 10")}
+_MAX_ROWS = {"over-the-row-limit": ("{twenty_rows}", ("row-limit", "limit of 10 "))}
 
 
 def _cases_inputs():
@@ -104,9 +105,10 @@ def _cases_inputs():
         yield pytest.param(
             [*learn, "--input", path, "--target", "{W}"], expect, id=f"learn-input:{kind}"
         )
-    yield pytest.param(["dtw", "{dir_csv}", "{W}"], "is a folder", id="dtw-a:folder")
+    folder = ("not-regular", "folder.csv")
+    yield pytest.param(["dtw", "{dir_csv}", "{W}"], folder, id="dtw-a:folder")
     yield pytest.param(
-        [*learn, "--input", "{W}", "--target", "{dir_csv}"], "is a folder", id="learn:folder"
+        [*learn, "--input", "{W}", "--target", "{dir_csv}"], folder, id="learn:folder"
     )
     yield pytest.param(
         ["dtw", "{huge_one_axis}", "{W}"], "too large for DTW", id="dtw:overflowing-sum"
@@ -296,12 +298,19 @@ def _fill(argv, box, tmp_path, extra=None):
 
 @pytest.mark.parametrize(("argv", "expect"), [*_cases_out(), *_cases_inputs(), *_cases_options()])
 def test_refused(argv, expect, box, request, tmp_path, capsys):
+    """``expect`` is a phrase of the message, or (family, datum): a message of that family
+    (:data:`tests.helpers.FAMILIES`, where its wording is checked once) naming the datum."""
     extra = {}
     if any("{repro" in a for a in argv):
         extra["repro"] = str(request.getfixturevalue("repro"))
         extra["repro_edited"] = str(request.getfixturevalue("repro_edited"))
     roots = [box["root"], tmp_path, *(Path(p) for p in extra.values())]
-    check_refused(_fill(argv, box, tmp_path, extra), capsys, roots, expect)
+    if isinstance(expect, tuple):
+        family, datum = expect
+        line = check_refused(_fill(argv, box, tmp_path, extra), capsys, roots, datum or None)
+        assert_family(line, family)
+    else:
+        check_refused(_fill(argv, box, tmp_path, extra), capsys, roots, expect)
 
 
 # ----------------------------------------------------------------------------- TRSP data

@@ -28,7 +28,7 @@ import pytest
 
 from anmrehab import cluster
 from anmrehab.cli import main
-from tests.hostile.conftest import run_cli
+from tests.helpers import run_cli
 
 distributed = pytest.importorskip("distributed")
 

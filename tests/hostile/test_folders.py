@@ -22,7 +22,8 @@ from pathlib import Path
 import pytest
 
 from anmrehab.folders import OUTPUTS, RECORD
-from tests.hostile.conftest import TINY, check_refused, run_cli, snapshot
+from tests.helpers import run_cli
+from tests.hostile.conftest import TINY, check_refused, snapshot
 from tests.hostile.test_corpus import OUT_COMMANDS
 from tests.hostile.test_nonroot import _as_user, _needs, _python, _user
 

@@ -18,7 +18,7 @@ from pathlib import Path
 import psutil
 import pytest
 
-from tests.hostile.conftest import run_cli
+from tests.helpers import run_cli
 
 SMOKE = ["reproduce", "world", "--scale", "smoke", "--no-plot"]
 QUICK = ["reproduce", "world", "--scale", "quick", "--seeds", "1", "--no-plot"]

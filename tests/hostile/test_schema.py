@@ -21,7 +21,8 @@ import pytest
 from anmrehab.anm import ANMParams
 from anmrehab.schema.base import bounds_of, choices_of, field_types, optional, unwrap
 from anmrehab.schema.limits import LIMITS
-from tests.hostile.conftest import TINY, check_refused, run_cli
+from tests.helpers import run_cli
+from tests.hostile.conftest import TINY, check_refused
 
 #: What a message of each family says (a regular expression, searched in the line).
 FAMILIES = {

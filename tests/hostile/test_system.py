@@ -24,8 +24,9 @@ from pathlib import Path
 import pytest
 
 from anmrehab import atomic
+from tests.helpers import run_cli
 from tests.hostile import test_nonroot
-from tests.hostile.conftest import TINY, run_cli, snapshot
+from tests.hostile.conftest import TINY, snapshot
 from tests.hostile.test_nonroot import _anmrehab, _as_user
 
 place = test_nonroot.place  # the non-root tests' folder, a fixture

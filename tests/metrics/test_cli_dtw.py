@@ -7,8 +7,8 @@ import sys
 
 import numpy as np
 import pytest
+from tests.helpers import run_cli
 
-from anmrehab.cli import main
 from anmrehab.data.trajectory import Trajectory, write_csv
 from anmrehab.metrics import dtw, fastdtw_distance
 
@@ -23,17 +23,6 @@ def pair(tmp_path):
     return str(pa), str(pb), A, B
 
 
-def run(argv, capsys):
-    """Run main(argv); return (exit code, stdout, stderr)."""
-    code = 0
-    try:
-        main(argv)
-    except SystemExit as exc:
-        code = exc.code if isinstance(exc.code, int) else 1
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def assert_one_error_line(code, out, err):
     assert code == 2
     assert out == ""
@@ -45,7 +34,7 @@ def assert_one_error_line(code, out, err):
 
 def test_exact(pair, capsys):
     pa, pb, A, B = pair
-    code, out, err = run(["dtw", pa, pb], capsys)
+    code, out, err = run_cli(["dtw", pa, pb], capsys)
     assert code == 0, err
     assert out == f"DTW (exact): {dtw(A, B):.6f}\n"
 
@@ -53,17 +42,17 @@ def test_exact(pair, capsys):
 def test_fast(pair, capsys):
     pytest.importorskip("fastdtw")
     pa, pb, A, B = pair
-    code, out, _ = run(["dtw", pa, pb, "--fast"], capsys)
+    code, out, _ = run_cli(["dtw", pa, pb, "--fast"], capsys)
     assert code == 0
     assert out == f"FastDTW (approximate, radius 1): {fastdtw_distance(A, B):.6f}\n"
-    code, out, _ = run(["dtw", pa, pb, "--fast", "--radius", "3"], capsys)
+    code, out, _ = run_cli(["dtw", pa, pb, "--fast", "--radius", "3"], capsys)
     assert code == 0
     assert out.startswith("FastDTW (approximate, radius 3): ")
 
 
 def test_missing_file(pair, tmp_path, capsys):
     pa, _, _, _ = pair
-    code, out, err = run(["dtw", pa, str(tmp_path / "nope.csv")], capsys)
+    code, out, err = run_cli(["dtw", pa, str(tmp_path / "nope.csv")], capsys)
     assert_one_error_line(code, out, err)
     assert "nope.csv" in err
 
@@ -83,7 +72,7 @@ def test_malformed_csv(pair, tmp_path, capsys, text, needle):
     pa, _, _, _ = pair
     bad = tmp_path / "bad.csv"
     bad.write_text(text)
-    code, out, err = run(["dtw", pa, str(bad)], capsys)
+    code, out, err = run_cli(["dtw", pa, str(bad)], capsys)
     assert_one_error_line(code, out, err)
     assert "bad.csv" in err and needle in err
 
@@ -95,13 +84,13 @@ def test_malformed_csv(pair, tmp_path, capsys, text, needle):
 )
 def test_usage_errors(pair, capsys, extra):
     pa, pb, _, _ = pair
-    code, out, err = run(["dtw", pa, pb, *extra], capsys)
+    code, out, err = run_cli(["dtw", pa, pb, *extra], capsys)
     assert_one_error_line(code, out, err)
 
 
 def test_missing_argument(pair, capsys):
     pa, _, _, _ = pair
-    assert_one_error_line(*run(["dtw", pa], capsys))
+    assert_one_error_line(*run_cli(["dtw", pa], capsys))
 
 
 def test_subprocess_one_line(tmp_path):

@@ -3,27 +3,9 @@ import sys
 
 import pytest
 
-from anmrehab.cli import main
-from anmrehab.data.trsp.synth import write_synthetic
+from tests.helpers import run_cli
 
-
-def run_cli(argv, capsys):
-    """``anmrehab ARGV``: (exit status, stdout, stderr)."""
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
-@pytest.fixture(scope="session")
-def tiny_trsp(tmp_path_factory):
-    """The tiny synthetic TRSP stand-in (seed 0)."""
-    root = tmp_path_factory.mktemp("trsp")
-    write_synthetic(root, seed=0, profile="tiny")
-    return root
+__all__ = ["run_cli", "smoke_plan"]
 
 
 @pytest.fixture(scope="session")

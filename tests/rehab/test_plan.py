@@ -27,7 +27,7 @@ from anmrehab.rehab.arm_ik import (
 from anmrehab.rehab.limits import default_limits
 from anmrehab.rehab.plan import make_plan, prepare_plan
 from anmrehab.rehab.plan_output import stage_rows
-from tests.rehab.conftest import run_cli
+from tests.helpers import run_cli
 
 LO, HI = joints.LIMITS_DEG[:5].T
 

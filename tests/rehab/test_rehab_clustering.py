@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from anmrehab.data.trsp import load_dataset
-from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import DatasetError, OptionError
 from anmrehab.rehab import (
     cluster_healthy,
@@ -17,10 +16,8 @@ from anmrehab.rehab import (
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    root = tmp_path_factory.mktemp("trsp")
-    write_synthetic(root, seed=0, profile="tiny")
-    return load_dataset(root)
+def tiny(tiny_trsp):
+    return load_dataset(tiny_trsp)
 
 
 def test_every_task_has_2_to_5_clusters_one_representative_each(tiny):

@@ -4,16 +4,13 @@ import numpy as np
 import pytest
 
 from anmrehab.data.trsp import load_dataset
-from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import DatasetError
 from anmrehab.rehab import match_patients, nan_euclidean, plot_heatmap
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    root = tmp_path_factory.mktemp("trsp")
-    write_synthetic(root, seed=0, profile="tiny")
-    return load_dataset(root)
+def tiny(tiny_trsp):
+    return load_dataset(tiny_trsp)
 
 
 def test_matrix_shape_and_missing_cells_stay_nan(tiny):

@@ -23,7 +23,6 @@ from pathlib import Path
 import pytest
 from PIL import Image
 
-from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.experiments.compare import reproduce as compare
 from anmrehab.experiments.toronto.data import load_or_synthesize, prepare
 from anmrehab.experiments.toronto.reproduce import reproduce_toronto
@@ -64,11 +63,10 @@ REPORT_CHECKS = {
 
 
 @pytest.fixture(scope="module")
-def results(tmp_path_factory):
+def results(tmp_path_factory, tiny_trsp):
     """A results folder of smoke-scale reports and its landing page."""
     root = tmp_path_factory.mktemp("results")
-    trsp = tmp_path_factory.mktemp("trsp")
-    write_synthetic(trsp, seed=0, profile="tiny")
+    trsp = tiny_trsp
     ex = SerialExecutor()
     reproduce.reproduce_world("smoke", 2, root / "world", ex, report=True)
     ds, info = load_or_synthesize(trsp)

@@ -54,6 +54,9 @@ FAMILIES = {
     "sites": r"more enzymes than the",
     "memory": r"GiB of memory",
     "rule": r"cycles_done \d+ is more than cycles \d+",
+    "fires": r"fires on this input with these parameters",
+    "list-or-type": r"must be a list|input should be a valid list",
+    "format": r"format must be 1|format must be one of|input should be 1",
     # files
     "no-file": r"no such (file|folder|checkpoint file)",
     "not-regular": r"is a (device|pipe|socket|folder)|not a regular file",

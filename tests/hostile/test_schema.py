@@ -3,8 +3,8 @@ parameters, options, environment variables) and every file the project reads bac
 (``run.json``, ``manifest.json``, a run record, ``SYNTHETIC.json``, a checkpoint).
 
 Refusals follow ``check_refused`` (exit 2, one line, nothing written); each case names the
-**family** its message belongs to (:data:`FAMILIES`), so that the wording is checked once per
-family, not once per case; a case of the issue names its own phrase besides.
+**family** its message belongs to (:data:`tests.helpers.FAMILIES`), so that the wording is
+checked once per family, not once per case; a case of the issue names its own phrase besides.
 """
 
 from __future__ import annotations
@@ -21,34 +21,8 @@ import pytest
 from anmrehab.anm import ANMParams
 from anmrehab.schema.base import bounds_of, choices_of, field_types, optional, unwrap
 from anmrehab.schema.limits import LIMITS
-from tests.helpers import run_cli
+from tests.helpers import assert_family, run_cli
 from tests.hostile.conftest import TINY, check_refused
-
-#: What a message of each family says (a regular expression, searched in the line).
-FAMILIES = {
-    "range": r"must be (in [\[(]-?[\d.^ e-]+, [\d.^ e-]+[\])]|[≥≤<>] )",
-    "whole": r"must be a whole number",
-    "number": r"must be a (finite )?number",
-    "bool": r"must be true or false",
-    "choice": r"must be one of '",
-    "list": r"needs \d+ values|must be a list",
-    "click-range": r"is not in the range",
-    "click-int": r"is not a valid integer",
-    "json": r"not valid JSON",
-    "object": r"a JSON object is needed|must be a JSON object",
-    "missing": r"is missing",
-    "text": r"must be text",
-    "ignored": r"cannot be used with --(init|resume)",
-    "hours": r"would take about .* here \(.* measured on .*\); .* or add --yes to go ahead",
-    "endless": r"a random population would take endless draws; give p_empty ≤",
-    "sites": r"more enzymes than the",
-    "memory": r"GiB of memory",
-}
-
-
-def _family(line: str, family: str) -> None:
-    assert re.search(FAMILIES[family], line), f"{family!r}: {line!r}"
-
 
 _L = ["learn", "--input", "{W}", "--target", "{W2}", "--task", "cartesian", "--cycles", "2",
       "--no-plot", "--out", "{OUT}"]  # fmt: skip
@@ -108,7 +82,7 @@ def _set_cases():
 def test_every_parameter_refuses_what_it_cannot_hold(pair, family, box, tmp_path, capsys):
     argv = _fill([*_L, "--set", pair], _names(box, tmp_path))
     line = check_refused(argv, capsys, [box["root"], tmp_path])
-    _family(line, family)
+    assert_family(line, family)
 
 
 def _option_cases():
@@ -135,7 +109,7 @@ def _option_cases():
 @pytest.mark.parametrize(("argv", "family"), list(_option_cases()))
 def test_every_bounded_option_refuses_what_it_cannot_hold(argv, family, box, tmp_path, capsys):
     line = check_refused(_fill(argv, _names(box, tmp_path)), capsys, [box["root"], tmp_path])
-    _family(line, family)
+    assert_family(line, family)
 
 
 # ----------------------------------------------------------------------------- the issue
@@ -162,13 +136,20 @@ ISSUE = {
                        "click-range", "--seeds"),
     "hang:cycles-2^63": ([*_L, "--cycles", str(2**63 - 1)], "click-range", "--cycles"),
     "hang:cycles-1e9": ([*_L, "--cycles", str(10**9)], "hours", "learning 1,000,000,000 cycles"),
+    "hang:reproduce-paper-1000-seeds": (
+        ["reproduce", "world", "--scale", "paper", "--seeds", "1000", "--workers", "1",
+         "--out", "{OUT}"], "hours", "the 34,000 runs left"),
+    "hang:never-fires": ([*_L, "--seed", "1", "--set", "energies=0,0,0", "--set", "n_readin=1",
+                          "--set", "n_readout=1", "--set", "n_subnets=2", "--set",
+                          "neurons_per_subnet=6", "--set", "n_high_level=2"], "fires",
+                         "no neuron of the 2×6 initial population fires"),
 }  # fmt: skip
 
 
 @pytest.mark.parametrize(("argv", "family", "phrase"), list(ISSUE.values()), ids=list(ISSUE))
 def test_the_issues_values(argv, family, phrase, box, tmp_path, capsys):
     line = check_refused(_fill(argv, _names(box, tmp_path)), capsys, [box["root"], tmp_path])
-    _family(line, family)
+    assert_family(line, family)
     assert phrase in line, line
 
 
@@ -226,15 +207,13 @@ RUN_JSON = {
                     "json"),
     "not-utf8": (lambda m: json.dumps(m).encode().replace(b"cartesian", b"cart\xffesian"), "json"),
 }  # fmt: skip
-FAMILIES["unknown"] = r"unknown field"
-FAMILIES["rule"] = r"cycles_done \d+ is more than cycles \d+"
 
 
 @pytest.mark.parametrize(("edit", "family"), list(RUN_JSON.values()), ids=list(RUN_JSON))
 def test_a_damaged_run_json_is_refused(edit, family, box, tmp_path, capsys):
     run = _run_copy(box, tmp_path, edit)
     line = check_refused(["learn", "--resume", str(run)], capsys, [tmp_path, box["root"]])
-    _family(line, family)
+    assert_family(line, family)
     assert "run.json" in line
 
 
@@ -258,8 +237,6 @@ MANIFEST = {
     "cut-short": (lambda m: json.dumps(m)[:40], "json"),
     "deep": (lambda m: "[" * 10000 + "]" * 10000, "json"),
 }
-FAMILIES["list-or-type"] = r"must be a list|input should be a valid list"
-FAMILIES["format"] = r"format must be 1|format must be one of|input should be 1"
 
 
 @pytest.mark.parametrize(("edit", "family"), list(MANIFEST.values()), ids=list(MANIFEST))
@@ -270,7 +247,7 @@ def test_a_damaged_manifest_is_refused_before_anything_is_written(
     argv = ["reproduce", "world", "--scale", "smoke", "--seeds", "1", "--workers", "1",
             "--no-plot", "--out", str(folder)]  # fmt: skip
     line = check_refused(argv, capsys, [tmp_path])
-    _family(line, family)
+    assert_family(line, family)
     assert "manifest.json" in line
 
 

@@ -59,7 +59,8 @@ def test_unreachable_scheduler_fails_fast():
     with socket.socket() as s:  # a port nobody listens on
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    t0 = time.monotonic()
+    pytest.importorskip("distributed")  # imported before the clock starts: a busy machine
+    t0 = time.monotonic()  # takes seconds to import it, and that is not what is timed
     with pytest.raises(ClusterError, match="nothing listens there"):
         DaskExecutor(f"tcp://127.0.0.1:{port}", connect_timeout=2)
     assert time.monotonic() - t0 < 10

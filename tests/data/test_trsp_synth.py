@@ -2,7 +2,6 @@
 
 import dataclasses
 import json
-import time
 from pathlib import Path
 
 import numpy as np
@@ -28,9 +27,7 @@ def _files(root):
 
 
 def test_layout_and_marker(tmp_path):
-    start = time.perf_counter()
-    target = write_synthetic(tmp_path, seed=3, profile="tiny")
-    assert time.perf_counter() - start < 3.0  # well under a second on an idle machine
+    target = write_synthetic(tmp_path, seed=3, profile="tiny")  # its speed: BENCHMARKS.md
     assert target == tmp_path / "data_new"
     marker = json.loads((tmp_path / "SYNTHETIC.json").read_text())
     assert marker["synthetic"] is True and marker["seed"] == 3 and marker["profile"] == "tiny"

@@ -412,3 +412,13 @@ def test_an_unusual_parameter_value_completes(box, tmp_path, capsys):
     rec = json.loads((tmp_path / "out" / "run.json").read_text())
     assert rec["params"]["p_empty"] == 0.9 and rec["params"]["reference_block"] is None
     assert dataclasses.replace(ANMParams(), p_empty=0.9).p_empty == 0.9
+
+
+def test_an_oversized_run_json_says_what_to_do(box, tmp_path, capsys):
+    run = tmp_path / "run"
+    shutil.copytree(box["run"], run)
+    with open(run / "run.json", "r+b") as fh:
+        fh.truncate(17 << 20)  # sparse: 17 MiB of nothing
+    line = check_refused(["learn", "--resume", str(run)], capsys, [tmp_path])
+    assert "is 17.0 MiB, and the limit is 16.0 MiB; the run cannot be continued" in line
+    assert "resample" not in line and "or )" not in line

@@ -213,7 +213,10 @@ def test_any_value_in_a_manifest(data, repro, key, value):
 
 
 _LEARNER_FIELDS = [
-    (name, f) for name, cls in REGISTRY.items() if is_validated(cls) for f in field_types(cls)
+    (name, f)
+    for name, rec in REGISTRY.items()
+    if is_validated(rec.factory)
+    for f in field_types(rec.factory)
 ]
 
 

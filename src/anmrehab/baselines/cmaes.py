@@ -97,7 +97,7 @@ def isolated_global_rng(holder: _GlobalState):
         np.random.set_state(saved)  # noqa: NPY002
 
 
-@register("cmaes")
+@register("cmaes", label="CMA-ES", colour="#1f77b4", cost_per_eval=0.3, extra="cma")
 @validated(label="cmaes")
 class CMAES:
     """CMA-ES on control points (see the module docstring)."""
@@ -109,6 +109,7 @@ class CMAES:
     popsize: Count[2, 10_000] | None = option(None, "Population size; None: pycma's default.")
 
     kind = LEARNER
+    require = staticmethod(require_cma)  # its extra, checked before any work
 
     def run(self, task, budget, rng, *, start: History | None = None) -> History:
         check_run_args(self, task, budget, rng, start)

@@ -79,7 +79,8 @@ def _anm() -> list[str]:
 
 def _learners() -> list[str]:
     rows = []
-    for name, cls in REGISTRY.items():
+    for name, record in REGISTRY.items():
+        cls = record.factory
         if not is_validated(cls):
             rows.append([f"`{name}`", "—", "", "", "no options"])
             continue

@@ -6,7 +6,7 @@ import time
 
 import click
 
-from anmrehab.baselines.cmaes import require_cma
+from anmrehab.baselines import REGISTRY
 from anmrehab.cli.run.progress import PRELOAD, run_progress, runs_line, start
 from anmrehab.experiments.compare.reproduce import COMMAND
 from anmrehab.experiments.compare.reproduce import compare as run_compare
@@ -15,7 +15,8 @@ from anmrehab.parallel import make_executor
 
 
 def compare(suite, scale, seeds, data, workers, scheduler, out, no_plot, force, yes) -> None:
-    require_cma()
+    for record in REGISTRY.values():
+        record.require()
     t0, sc, console = start(
         SCALES.suite("compare").get_scale, scale, scheduler, out, COMMAND, force, inputs=[data]
     )

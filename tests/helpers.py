@@ -55,6 +55,9 @@ FAMILIES = {
     "memory": r"GiB of memory",
     "rule": r"cycles_done \d+ is more than cycles \d+",
     "fires": r"fires on this input with these parameters",
+    "margin": r"rom_margin .* is wider than the range of motion of",
+    "nests": r"not valid (JSON|TOML|YAML): it nests too deeply",
+    "digits": r"not valid (JSON|TOML|YAML): Exceeds the limit \(4300 digits\)",
     "list-or-type": r"must be a list|input should be a valid list",
     "format": r"format must be 1|format must be one of|input should be 1",
     # files

@@ -217,7 +217,7 @@ OPTIONS = {
         ["compare", "--scale", "smoke", "--data", "{trsp}", "--workers", "1", "--out", "{OUT}"],
         "--data is for --suite toronto",
     ),
-    "plan:stages-0": ([*_P, "--stages", "0"], "K ≥ 1"),
+    "plan:stages-0": ([*_P, "--stages", "0"], "--stages"),
     "plan:patient-unknown": ([*_P[:2], "P99", *_P[3:]], "P99"),
     "plan:patient-healthy": ([*_P[:2], "H01", *_P[3:]], "a healthy participant"),
     "plan:movement-unknown": ([*_P[:4], "Jump", *_P[5:]], "--movement"),

@@ -121,7 +121,11 @@ _OPTIONS = {
     "--max-rows": ["dtw", "{W}", "{W2}"],
     "--radius": ["dtw", "{W}", "{W2}"],
     "--k": ["trsp", "cluster", "{trsp}", "--out", "{FILE}"],
-}
+    "--stages": ["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L",
+                 "--trsp", "{trsp}", "--out", "{FILE}"],
+    "--evals": ["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L",
+                "--trsp", "{trsp}", "--out", "{FILE}"],
+}  # fmt: skip
 
 
 def test_every_bounded_option_is_in_the_property():

@@ -24,6 +24,8 @@ from anmrehab.schema.limits import LIMITS
 from tests.helpers import assert_family, run_cli
 from tests.hostile.conftest import TINY, check_refused
 
+_P = ["plan", "--patient", "P04", "--movement", "Fwr_Bck", "--side", "L", "--scale", "smoke",
+      "--trsp", "{trsp}", "--no-plot", "--out", "{OUT}"]  # fmt: skip
 _L = ["learn", "--input", "{W}", "--target", "{W2}", "--task", "cartesian", "--cycles", "2",
       "--no-plot", "--out", "{OUT}"]  # fmt: skip
 
@@ -94,6 +96,8 @@ def _option_cases():
         "--max-rows": ["dtw", "{W}", "{W2}"],
         "--radius": ["dtw", "{W}", "{W2}", "--fast"],
         "--k": ["trsp", "cluster", "{trsp}", "--out", "{OUT}"],
+        "--stages": _P,
+        "--evals": _P,
     }
     for option, lim in LIMITS.items():
         for kind, value, family in (
@@ -139,6 +143,21 @@ ISSUE = {
     "hang:reproduce-paper-1000-seeds": (
         ["reproduce", "world", "--scale", "paper", "--seeds", "1000", "--workers", "1",
          "--out", "{OUT}"], "hours", "the 34,000 runs left"),
+    # the plan's values
+    "plan:max-speed-1e-300": ([*_P, "--max-speed", "1e-300"], "range", "max_speed"),
+    "plan:max-speed-1e300": ([*_P, "--max-speed", "1e300"], "range", "deg/s"),
+    "plan:stages-20-digits": ([*_P, "--stages", "99999999999999999999"], "click-range",
+                              "--stages"),
+    "plan:evals-20-digits": ([*_P, "--evals", "99999999999999999999"], "click-range", "--evals"),
+    "plan:seed-23-digits": ([*_P, "--seed", "9" * 23], "click-range", "--seed"),
+    "plan:rom-elbow-10-10": ([*_P, "--rom", "elbow=10:10"], "margin", "elbow"),
+    "plan:rom-past-a-turn": ([*_P, "--rom", "elbow=10:1000"], "range", "elbow.range[1]"),
+    "plan:tolerance-a-km": ([*_P, "--tolerance", "1e5"], "range", "tolerance"),
+    "plan:limits-deep-json": ([*_P, "--limits", "{deep_json}"], "nests", "deep.json"),
+    "plan:limits-deep-toml": ([*_P, "--limits", "{deep_toml}"], "nests", "deep.toml"),
+    "plan:limits-deep-yaml": ([*_P, "--limits", "{deep_yaml}"], "nests", "deep.yaml"),
+    "plan:limits-5000-digits-toml": ([*_P, "--limits", "{big_toml}"], "digits", "big.toml"),
+    "plan:limits-5000-digits-json": ([*_P, "--limits", "{big_json}"], "digits", "big.json"),
     "hang:never-fires": ([*_L, "--seed", "1", "--set", "energies=0,0,0", "--set", "n_readin=1",
                           "--set", "n_readout=1", "--set", "n_subnets=2", "--set",
                           "neurons_per_subnet=6", "--set", "n_high_level=2"], "fires",
@@ -148,7 +167,22 @@ ISSUE = {
 
 @pytest.mark.parametrize(("argv", "family", "phrase"), list(ISSUE.values()), ids=list(ISSUE))
 def test_the_issues_values(argv, family, phrase, box, tmp_path, capsys):
-    line = check_refused(_fill(argv, _names(box, tmp_path)), capsys, [box["root"], tmp_path])
+    files = {
+        "deep_json": '{"joints": ' + "[" * 100_000 + "]" * 100_000 + "}",
+        "deep_toml": "x = " + "[" * 100_000 + "]" * 100_000 + "\n",
+        "deep_yaml": "a: " + "[" * 10_000 + "]" * 10_000 + "\n",
+        "big_toml": "max_speed = " + "9" * 5000 + "\n",
+        "big_json": '{"max_speed": ' + "9" * 5000 + "}",
+    }
+    names = {}
+    for key, text in files.items():
+        if "{" + key + "}" in argv:
+            path = tmp_path / key.replace("_", ".")
+            path.write_text(text)
+            names[key] = path
+    line = check_refused(
+        _fill(argv, _names(box, tmp_path, **names)), capsys, [box["root"], tmp_path]
+    )
     assert_family(line, family)
     assert phrase in line, line
 

@@ -8,6 +8,7 @@ import click
 from anmrehab.cli.app import command
 from anmrehab.cli.options import force_option, out_option
 from anmrehab.cli.trsp import MOVEMENT, SIDE
+from anmrehab.schema.limits import bounds
 
 #: What stages 2.. may take as input (:mod:`anmrehab.rehab.progressive`).
 STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]
@@ -46,7 +47,7 @@ STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]
 @click.option(
     "--stages",
     "k",
-    type=int,
+    type=click.IntRange(**bounds("--stages")),
     default=2,
     show_default=True,
     help="K intermediate trajectories between the patient's movement and the healthy one; "
@@ -93,7 +94,7 @@ STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]
 @click.option(
     "--evals",
     "stage_evals",
-    type=click.IntRange(min=1),
+    type=click.IntRange(**bounds("--evals")),
     default=None,
     metavar="N",
     help="Fitness evaluations per stage [default: until no improvement for a learner counted "
@@ -150,7 +151,7 @@ STAGE_INPUTS = ["previous_output", "compensatory", "previous_target"]
     metavar="AXIS=LO:HI",
     help="The fingertip's workspace along x, y or z of the arm frame, m.",
 )
-@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
+@click.option("--seed", type=click.IntRange(**bounds("--seed")), default=0, show_default=True)
 @out_option(
     "Folder for the plan's files (written whole: files of an earlier plan there are replaced)."
 )

@@ -61,15 +61,21 @@ def learn_stages(
     callback: Callable | None = None,
 ) -> tuple[list[StageResult], dict | None]:
     """The K + 1 stages learned in sequence by the request's learner, after the warm start;
-    also the warm start's record (None without one)."""
+    also the warm start's record (None without one). ``callback(anm, stage)`` is called after
+    each cycle of a learner counted in cycles, ``stage`` naming what is learned (``"warm
+    start"``, ``"stage 2 of 3 (path2)"``)."""
     bounds = np.stack([source.bounds.lo, source.bounds.hi])
     record = request.record
-    chain = record.start_chain(request.params, rng, callback)
+    chain = record.start_chain(request.params, rng, None)
+
+    def on(stage: str):
+        return None if callback is None else (lambda anm: callback(anm, stage))
+
     warm_budget, stage_budget = budgets(request)
     warm_info = None
     if request.warm_start == "healthy":
         task = warm_start_task(source, bounds)
-        leg = chain.learn(task, warm_budget)
+        leg = chain.learn(task, warm_budget, on("warm start"))
         warm_info = {
             "healthy": source.healthy,
             "learner": record.name,
@@ -92,7 +98,7 @@ def learn_stages(
         elif j > 0 and request.stage_input == "previous_target":
             inp, inp_name = stages[-1].target, stages[-1].name
         task = CartesianTask(inp, tgt, bounds, name=f"{source.patient}_{source.task}/{names[j]}")
-        leg = chain.learn(task, stage_budget)
+        leg = chain.learn(task, stage_budget, on(f"stage {j + 1} of {len(targets)} ({names[j]})"))
         stages.append(
             StageResult(
                 index=j,

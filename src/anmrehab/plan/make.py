@@ -36,7 +36,8 @@ __all__ = ["make_plan"]
 def make_plan(source: PlanSource, request: PlanRequest, callback: Callable | None = None) -> Plan:
     """Learn the plan's stages, make each safe for the robot, and replay it.
 
-    ``callback(anm)`` is called after each cycle of a learner counted in cycles (progress)."""
+    ``callback(anm, stage)`` is called after each cycle of a learner counted in cycles
+    (progress; :func:`~anmrehab.plan.learn.learn_stages`)."""
     rng = make_rng(int(request.seed))
     t0 = time.perf_counter()
     learned, warm = learn_stages(source, request, rng, callback)

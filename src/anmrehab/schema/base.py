@@ -166,7 +166,10 @@ def _check_fields(self) -> None:
     try:
         checked = _model(cls).model_validate(values)
     except ValidationError as exc:
-        raise OptionError(message(exc, cls.__schema_label__, field_types(cls))) from None
+        titles = {f.name: f.metadata.get("title") for f in dataclasses.fields(cls)}
+        raise OptionError(
+            message(exc, cls.__schema_label__, field_types(cls), titles=titles)
+        ) from None
     for name in values:
         object.__setattr__(self, name, getattr(checked, name))
 
@@ -314,6 +317,8 @@ def allowed(annotation) -> str:
     base, meta = unwrap(inner)
     prefix = "None, or " if nullable else ""
     origin, args = typing.get_origin(base), typing.get_args(base)
+    if origin in (Union, types.UnionType):
+        return prefix + " or ".join(allowed(a) for a in args if a is not type(None))
     if origin is Literal:
         return prefix + ", ".join(repr(c) for c in args)
     if base is bool:
@@ -475,15 +480,26 @@ def near_miss(err: dict, annotation, names=()) -> str:
     return f"; did you mean {close[0]!r}?" if close else ""
 
 
-def message(exc: ValidationError, label: str, annotations: dict, *, root: str | None = None) -> str:
+def message(
+    exc: ValidationError,
+    label: str,
+    annotations: dict,
+    *,
+    root: str | None = None,
+    titles: dict | None = None,
+    names=None,
+) -> str:
     """One line for a pydantic error: ``label.field must be …, got …``.
 
     ``annotations`` maps field names to annotations (``""``: the value's own annotation);
-    only the first problem is named, with how many more there are.
+    ``titles`` maps a field to what users type for it (``"--stages"``), which then names it
+    alone; ``names`` are the known keys a near miss is matched against (default: the
+    annotations'). Only the first problem is named, with how many more there are.
     """
     errors = exc.errors(include_url=False)
     err = dict(errors[0])
-    loc = tuple(err.get("loc") or ())
+    err["loc"] = tuple(x for x in err.get("loc") or () if x != "[key]")
+    loc = err["loc"]
     if err["type"] == "missing" and loc and isinstance(loc[-1], int):
         # an item short of a fixed-length list: name the list, as given
         parent = _annotation_at(annotations, loc[:-1])
@@ -494,8 +510,12 @@ def message(exc: ValidationError, label: str, annotations: dict, *, root: str | 
     name = label if not where else (f"{label}.{where}" if label else where)
     if root is not None and not where:
         name = label
+    title = (titles or {}).get(loc[0]) if loc else None
+    if title:
+        rest = _loc(loc[1:])
+        name = title + ("." + rest if rest and not rest.startswith("[") else rest)
     annotation = _annotation_at(annotations, loc)
-    names = [n for n in annotations if n]
+    names = [n for n in annotations if n] if names is None else list(names)
     if err["type"] == "_short":
         what = f"needs {err['n']} values"
     else:
@@ -504,4 +524,5 @@ def message(exc: ValidationError, label: str, annotations: dict, *, root: str | 
     if err["type"] not in ("missing", "json_invalid", "value_error") and "input" in err:
         got = f", got {show(err['input'])}"
     more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
-    return f"{name} {what}{got}{near_miss(err, annotation, names)}{more}".strip()
+    sep = ": " if err["type"] == "value_error" and name else " "  # a rule's own sentence
+    return f"{name}{sep}{what}{got}{near_miss(err, annotation, names)}{more}".strip()

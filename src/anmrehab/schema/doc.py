@@ -12,6 +12,9 @@ from tabulate import tabulate
 
 from anmrehab.anm.params import MIN_NEURON_CHANCE, ANMParams
 from anmrehab.baselines import REGISTRY
+from anmrehab.plan.request.limits import JointLimitsFile, LimitsFile, WorkspaceFile
+from anmrehab.plan.request.schema import UNITS
+from anmrehab.plan.request.settings import PlanRequest, RecordingsSource, TRSPSource
 from anmrehab.schema.base import allowed, field_types, is_validated
 from anmrehab.schema.env import VARIABLES
 from anmrehab.schema.files import Manifest, RunJson, RunRecord, StageRecord, SyntheticMarker
@@ -102,6 +105,51 @@ def _learners() -> list[str]:
     ]
 
 
+def _plan() -> list[str]:
+    rows = []
+    for cls in (PlanRequest, TRSPSource, RecordingsSource):
+        types_ = field_types(cls)
+        for f in dataclasses.fields(cls):
+            title = f.metadata.get("title")
+            rows.append(
+                [
+                    f"`{cls.__name__}.{f.name}`",
+                    f"`{title}`" if title else "—",
+                    f"`{_shown(_default(f))}`" if _default(f) is not None or
+                    f.default is None else "required",
+                    allowed(types_[f.name]),
+                    f.metadata.get("doc", ""),
+                ]
+            )  # fmt: skip
+    keys = []
+    for prefix, model in (("", LimitsFile), ("joints.NAME.", JointLimitsFile),
+                          ("workspace.", WorkspaceFile)):  # fmt: skip
+        hints = typing.get_type_hints(model, include_extras=True)
+        for name in model.model_fields:
+            if model is LimitsFile and name in ("joints", "workspace"):
+                continue
+            unit = UNITS.get(name, "")
+            keys.append([f"`{prefix}{name}`", allowed(hints[name]), unit])
+    return [
+        "## A plan's settings (`anmrehab plan`, `PlanRequest`)",
+        "",
+        "Every setting of a plan, validated once and recorded in `plan.json` "
+        "(`docs/plan.md`); a field with an option is refused naming that option.",
+        "",
+        _table(rows, ["field", "option", "default", "allowed", "meaning"]),
+        "",
+        "### The limits file (`--limits FILE`, TOML, YAML or JSON) and its options",
+        "",
+        "Every key optional; a number is in the unit below, or a string carries its own unit "
+        '(`"0.5 rad/s"`, `"12 cm"`). The options `--max-speed`, `--max-acceleration`, '
+        "`--max-jerk`, `--rom-margin`, `--tolerance`, `--rom NAME=LO:HI` and "
+        "`--workspace AXIS=LO:HI` set the same keys. A file nesting deeper than its tables, or "
+        "holding a number of thousands of digits, is refused as malformed.",
+        "",
+        _table(keys, ["key", "allowed", "unit"]),
+    ]
+
+
 def _limits() -> list[str]:
     rows = [[f"`{opt}`", f"{lim.lo:,}", f"{lim.hi:,}", lim.why] for opt, lim in LIMITS.items()]
     return [
@@ -182,6 +230,8 @@ def params_markdown() -> str:
         *_anm(),
         "",
         *_learners(),
+        "",
+        *_plan(),
         "",
         *_limits(),
         "",

@@ -31,6 +31,8 @@ LIMITS = {
     "--max-rows": Limit(2, 10**7, "rows of a trajectory file (memory and DTW time)"),
     "--radius": Limit(1, 10**4, "FastDTW's search radius"),
     "--k": Limit(1, 100, "clusters of healthy participants"),
+    "--stages": Limit(1, 100, "intermediate trajectories of a plan (the paper uses 2)"),
+    "--evals": Limit(1, 10**6, "fitness evaluations per stage of a plan"),
 }
 
 

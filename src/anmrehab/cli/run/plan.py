@@ -8,12 +8,12 @@ import time
 import warnings
 
 import click
-from rich.console import Console
 from rich.progress import TextColumn, TimeElapsedColumn
 
 from anmrehab.anm.memory import memory_estimate
 from anmrehab.cli.run.data import toronto_dataset
 from anmrehab.cli.run.progress import Display
+from anmrehab.cli.run.progress import console as make_console
 from anmrehab.errors import OptionError
 from anmrehab.experiments.scales import SCALES
 from anmrehab.folders import check_output, folder_error
@@ -144,7 +144,7 @@ def plan(
     if isinstance(spec, RecordingsSource):
         inputs += [spec.patient, *(f for h in spec.healthy for f in h.partition("=")[2].split(","))]
     folder = check_output(out, COMMAND, force=force, inputs=inputs)
-    console = Console()
+    console = make_console()
     flag, info = None, None
     t1 = time.perf_counter()
     if isinstance(spec, TRSPSource):
@@ -168,19 +168,22 @@ def plan(
         fix="use another scale",
     )
     display = Display(
-        Console(stderr=True),
+        make_console(stderr=True),
         [
-            TextColumn("[bold]plan: cycle {task.completed:,.0f}"),
+            TextColumn("[bold]plan: {task.fields[stage]}, cycle {task.completed:,.0f}"),
             TextColumn("best DTW {task.fields[best]:.4f}"),
             TimeElapsedColumn(),
         ],
-        lambda f: f"plan: cycle {f['completed']:,}, best DTW {f['best']:.4f}",
+        lambda f: f"plan: {f['stage']}, cycle {f['completed']:,}, best DTW {f['best']:.4f}",
         total=None,
         best=float("nan"),
+        stage="",
     )
+    begun: dict[str, int] = {}  # the cycle each stage began at: its cycles count from 1
 
-    def on_cycle(anm):
-        display.update(completed=anm.state.cycle, best=anm.state.elite_fitness)
+    def on_cycle(anm, stage):
+        first = begun.setdefault(stage, anm.state.cycle - 1)
+        display.update(completed=anm.state.cycle - first, stage=stage, best=anm.state.elite_fitness)
 
     with display:
         made = make_plan(source, request, callback=on_cycle)

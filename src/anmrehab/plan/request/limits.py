@@ -153,7 +153,17 @@ MOVED = 5
 MAX_LIMITS_BYTES = 1 << 20
 
 _FILE = ConfigDict(strict=True, extra="forbid", allow_inf_nan=False, frozen=True)
-Positive = Field(gt=0)
+
+#: The bounds of every limit (the schema's sane limits: nothing past them reaches the IK or
+#: TOPP-RA). A speed of 1e-300 deg/s would take longer than the universe to retime; one of
+#: 1e300 deg/s is no limit at all.
+MaxSpeed = Annotated[Speed, Field(ge=0.1, le=1000)]  # deg/s
+MaxAcceleration = Annotated[Acceleration, Field(ge=0.1, le=10_000)]  # deg/s^2
+MaxJerk = Annotated[Jerk, Field(ge=1, le=1_000_000)]  # deg/s^3
+Margin = Annotated[Angle, Field(ge=0, le=45)]  # deg
+Tolerance = Annotated[Length, Field(gt=0, le=0.5)]  # m
+JointAngle = Annotated[Angle, Field(ge=-360, le=360)]  # deg
+Coordinate = Annotated[Length, Field(ge=-5, le=5)]  # m, the arm's frame
 
 
 def _pair(kind):
@@ -175,18 +185,18 @@ class JointLimitsFile(_Ordered):
     """One joint's keys: ``range`` [lower, upper] deg, ``max_speed``, ``max_acceleration``,
     ``max_jerk``."""
 
-    range: _pair(Angle) | None = None
-    max_speed: Annotated[Speed, Positive] | None = None
-    max_acceleration: Annotated[Acceleration, Positive] | None = None
-    max_jerk: Annotated[Jerk, Positive] | None = None
+    range: _pair(JointAngle) | None = None
+    max_speed: MaxSpeed | None = None
+    max_acceleration: MaxAcceleration | None = None
+    max_jerk: MaxJerk | None = None
 
 
 class WorkspaceFile(_Ordered):
     """The fingertip box: ``x``, ``y``, ``z`` as [lower, upper], m."""
 
-    x: _pair(Length) | None = None
-    y: _pair(Length) | None = None
-    z: _pair(Length) | None = None
+    x: _pair(Coordinate) | None = None
+    y: _pair(Coordinate) | None = None
+    z: _pair(Coordinate) | None = None
 
 
 class LimitsFile(BaseModel):
@@ -194,12 +204,12 @@ class LimitsFile(BaseModel):
 
     model_config = _FILE
 
-    max_speed: Annotated[Speed, Positive] | None = None
-    max_acceleration: Annotated[Acceleration, Positive] | None = None
-    max_jerk: Annotated[Jerk, Positive] | None = None
-    rom_margin: Annotated[Angle, Field(ge=0)] | None = None
-    tolerance: Annotated[Length, Positive] | None = None
-    joints: dict[JointName, JointLimitsFile] = {}
+    max_speed: MaxSpeed | None = None
+    max_acceleration: MaxAcceleration | None = None
+    max_jerk: MaxJerk | None = None
+    rom_margin: Margin | None = None
+    tolerance: Tolerance | None = None
+    joints: Annotated[dict[JointName, JointLimitsFile], Field(max_length=_N)] = {}
     workspace: WorkspaceFile = WorkspaceFile()
 
 
@@ -219,7 +229,9 @@ def check_limits(values: dict, where: str) -> LimitsFile:
             known = tuple(JointLimitsFile.model_fields)
         elif loc and loc[0] == "workspace":
             known = AXES
-        raise LimitsError(message(exc, where, known=known)) from None
+        model = JointLimitsFile if known is not _TOP_KEYS and known is not AXES else None
+        model = WorkspaceFile if known is AXES else model or LimitsFile
+        raise LimitsError(message(exc, where, model, known=known)) from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -357,6 +369,15 @@ def _read(path: Path) -> dict:
     except (tomllib.TOMLDecodeError, yaml.YAMLError, json.JSONDecodeError) as exc:
         first = str(exc).splitlines()[0]
         raise LimitsError(f"--limits {path}: not valid {suffix[1:].upper()}: {first}") from None
+    except RecursionError:
+        raise LimitsError(
+            f"--limits {path}: not valid {suffix[1:].upper()}: it nests too deeply (a limits "
+            f"file is a table of keys and two-number lists)"
+        ) from None
+    except ValueError as exc:  # an integer of more than 4,300 digits, say
+        raise LimitsError(
+            f"--limits {path}: not valid {suffix[1:].upper()}: {str(exc).split(';')[0]}"
+        ) from None
     return {} if data is None else data
 
 

@@ -12,14 +12,17 @@ from __future__ import annotations
 import dataclasses
 from typing import Annotated, Literal
 
-from pydantic import Field, InstanceOf, field_validator
+from pydantic import Field, InstanceOf
 
 from anmrehab.anm import ANMParams
 from anmrehab.baselines import learner_names, learner_record
 from anmrehab.baselines.base import LEARNER, REGISTRY
+from anmrehab.errors import OptionError
 from anmrehab.plan.request.limits import Limits, default_limits
 from anmrehab.plan.request.schema import settings
 from anmrehab.rehab.progressive import StopRule
+from anmrehab.schema.base import Above, Count, Text, option
+from anmrehab.schema.limits import LIMITS
 
 __all__ = ["BOUNDS_SCOPES", "WARM_STARTS", "PlanRequest", "RecordingsSource", "TRSPSource"]
 
@@ -34,11 +37,21 @@ class TRSPSource:
     """A patient, a movement and an arm of a TRSP tree (``root``; None: the synthetic
     stand-in)."""
 
-    patient: str = Field(title="--patient")
-    movement: Literal["Fwr_Bck", "Sd2Sd_Bck"] = Field(title="--movement")
-    side: Side = Field(title="--side")
-    root: str | None = Field(default=None, title="--trsp")
-    kind: Literal["trsp"] = "trsp"
+    patient: Text[100] = option(doc="A patient of the TRSP tree (P01 …).", title="--patient")
+    movement: Literal["Fwr_Bck", "Sd2Sd_Bck"] = option(doc="The movement.", title="--movement")
+    side: Side = option(doc="The patient's moving arm.", title="--side")
+    root: Text[4096] | None = option(
+        None, "The TRSP tree; None: the synthetic stand-in.", title="--trsp"
+    )
+    kind: Literal["trsp"] = option("trsp", "Where the recordings come from.")
+
+
+#: The command line's bounds (anmrehab.schema.limits), as the fields' types.
+Stages = Count[1, LIMITS["--stages"].hi]
+Evals = Count[1, LIMITS["--evals"].hi]
+Seed = Count[0, LIMITS["--seed"].hi]
+#: The healthy recordings of a plan from files: one to 1,000 of them.
+Healthy = Annotated[tuple[Text[8192], ...], Field(min_length=1, max_length=1000)]
 
 
 @settings
@@ -47,60 +60,66 @@ class RecordingsSource:
     trajectory CSV format (``t,x,y,z``) or C3D (``marker``, the hand marker's label);
     ``units`` of the coordinates; ``side``, the patient's moving arm."""
 
-    patient: str = Field(title="--patient-file")
-    healthy: tuple[str, ...] = Field(min_length=1, title="--healthy")
-    side: Side = Field(title="--side")
-    marker: str | None = Field(default=None, title="--marker")
-    units: Literal["m", "cm", "mm"] = Field(default="m", title="--units")
-    kind: Literal["recordings"] = "recordings"
+    patient: Text[4096] = option(doc="The patient's recording.", title="--patient-file")
+    healthy: Healthy = option(
+        doc="NAME=COMPENSATORY,NORMAL recordings of a healthy participant.", title="--healthy"
+    )
+    side: Side = option(doc="The patient's moving arm.", title="--side")
+    marker: Text[200] | None = option(None, "The hand marker of a C3D file.", title="--marker")
+    units: Literal["m", "cm", "mm"] = option("m", "Units of the coordinates.", title="--units")
+    kind: Literal["recordings"] = option("recordings", "Where the recordings come from.")
 
 
 @settings
 class PlanRequest:
     """Every setting of one plan; the defaults are the paper's and ours (docs/plan.md)."""
 
-    source: InstanceOf[TRSPSource] | InstanceOf[RecordingsSource]
-    k: Annotated[int, Field(ge=1)] = Field(
-        default=2,
+    source: InstanceOf[TRSPSource] | InstanceOf[RecordingsSource] = option(
+        doc="Where the recordings come from."
+    )
+    k: Stages = option(
+        2,
+        "K intermediate trajectories between the patient's and the healthy movement; the "
+        "paper uses 2.",
         title="--stages",
-        description="K ≥ 1 intermediate trajectories between the patient's and the healthy "
-        "movement; the paper uses 2",
     )
-    scale: str = Field(default="quick", title="--scale")
-    params: InstanceOf[ANMParams] = dataclasses.field(
-        default_factory=lambda: ANMParams(neurons_per_subnet=33)
+    scale: Text[100] = option("quick", "The scale of the learning (its cycles).", title="--scale")
+    params: InstanceOf[ANMParams] = option(
+        doc="The ANM's parameters (the scale's).",
+        factory=lambda: ANMParams(neurons_per_subnet=33),
     )
-    stop: InstanceOf[StopRule] | None = dataclasses.field(default_factory=StopRule)
-    warm_cycles: Annotated[int, Field(ge=1)] = 800
-    stage_input: Literal["previous_output", "compensatory", "previous_target"] = Field(
-        default="previous_output", title="--stage-input"
+    stop: InstanceOf[StopRule] | None = option(doc="When a stage stops learning.", factory=StopRule)
+    warm_cycles: Count[1, 10**6] = option(800, "Cycles of the warm start.")
+    stage_input: Literal["previous_output", "compensatory", "previous_target"] = option(
+        "previous_output", "What each stage learns from.", title="--stage-input"
     )
-    warm_start: Literal["healthy", "none"] = Field(default="healthy", title="--warm-start")
-    learner: str = Field(default="anm", title="--learner")
-    stage_evals: Annotated[int, Field(ge=1)] | None = Field(default=None, title="--evals")
-    seed: Annotated[int, Field(ge=0)] = Field(default=0, title="--seed")
-    limits: InstanceOf[Limits] = dataclasses.field(default_factory=default_limits)
-    ik_tol: Annotated[float, Field(gt=0, le=0.01)] = 1e-5
-    sample_period: Annotated[float, Field(gt=0, le=0.1)] = 0.02
-    replay: bool = True
-    metric: Literal["euclidean", "dtw"] = "euclidean"
-    bounds_scope: Literal["movement_side", "dataset"] = "movement_side"
+    warm_start: Literal["healthy", "none"] = option(
+        "healthy", "What the first stage starts from.", title="--warm-start"
+    )
+    learner: Text[100] = option("anm", "Who learns the stages (a learner).", title="--learner")
+    stage_evals: Evals | None = option(
+        None, "Fitness evaluations per stage; None: the stop rule's.", title="--evals"
+    )
+    seed: Seed = option(0, "Seed of the learning.", title="--seed")
+    limits: InstanceOf[Limits] = option(doc="The safety limits.", factory=default_limits)
+    ik_tol: Above[0, 0.01] = option(1e-5, "Inverse kinematics' tolerance, m.")
+    sample_period: Above[0, 0.1] = option(0.02, "Seconds between exported samples.")
+    replay: bool = option(True, "Replay each stage on the MuJoCo arm.")
+    metric: Literal["euclidean", "dtw"] = option("euclidean", "How patients are matched.")
+    bounds_scope: Literal["movement_side", "dataset"] = option(
+        "movement_side", "Which trajectories fix the learner's bounds."
+    )
 
-    @field_validator("learner")
-    @classmethod
-    def _a_learner(cls, name: str) -> str:
+    def __post_init__(self):
+        name = self.learner
         if name in learner_names(LEARNER):
-            return name
+            return
         if name in REGISTRY:
-            raise ValueError(
-                f"{name!r} is a bound (an oracle that reads the target), not a learner; "
-                f"learners: {', '.join(learner_names(LEARNER))}"
+            raise OptionError(
+                f"--learner {name!r} is a bound (an oracle that reads the target), not a "
+                f"learner; learners: {', '.join(learner_names(LEARNER))}"
             )
-        try:
-            learner_record(name)
-        except Exception as exc:  # the registry's message, with the closest name
-            raise ValueError(str(exc)) from None
-        return name
+        learner_record(name)  # the registry's message, with the closest name
 
     @property
     def record(self):

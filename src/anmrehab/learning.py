@@ -16,11 +16,13 @@ a history identical to an uninterrupted run.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
-import json
 import math
+import os
 import platform
+import shutil
 import signal
 import threading
 import time
@@ -35,12 +37,13 @@ from anmrehab.anm.memory import memory_estimate
 from anmrehab.atomic import atomic_write_json, atomic_write_text
 from anmrehab.data.reading import check_input_file
 from anmrehab.data.trajectory import Trajectory, read_csv, write_csv
-from anmrehab.errors import CheckpointError, OptionError
+from anmrehab.errors import CheckpointError, OptionError, WriteError
 from anmrehab.folders import check_output, check_resume, make_output, note_written, release
 from anmrehab.metrics import improvement_rate
 from anmrehab.provenance import collect
 from anmrehab.report.plots import plot_learning
-from anmrehab.resources import check_memory
+from anmrehab.resources import check_memory, check_time
+from anmrehab.schema.files import RunJson, parse_json, read_json
 from anmrehab.tasks import make_task
 
 __all__ = ["COMMAND", "RunResult", "check_fits", "default_params", "learn_run", "resume_run"]
@@ -52,6 +55,8 @@ MAX_RUN_JSON_BYTES = 16 << 20
 MAX_CHECKPOINT_BYTES = 1 << 30
 RUN_JSON = "run.json"
 CHECKPOINT = "checkpoint.npz"
+#: Seconds of the first cycles timed, before anything is written, for the time estimate.
+CALIBRATION_S = 0.3
 
 
 def default_params(kind: str) -> ANMParams:
@@ -153,14 +158,19 @@ def check_fits(params: ANMParams, task) -> None:
 def _init_params(init, kind: str, task) -> ANMParams:
     """The parameters of checkpoint ``init``, after checking it can start a ``kind`` task."""
     try:
-        check_input_file(init, max_bytes=MAX_CHECKPOINT_BYTES, raise_with="give another one")
+        check_input_file(
+            init, max_bytes=MAX_CHECKPOINT_BYTES, raise_with="give a checkpoint.npz of a run"
+        )
     except ValueError as exc:
         raise CheckpointError(f"--init {init}: {exc}") from None
-    stored = ANMParams.from_dict(read_meta(init)["params"])
-    beside = Path(init).parent / RUN_JSON
     try:
-        saved_kind = json.loads(beside.read_text()).get("task") if beside.is_file() else None
-    except (OSError, ValueError, AttributeError):
+        stored = ANMParams.from_dict(read_meta(init)["params"])
+    except OptionError as exc:
+        raise CheckpointError(f"--init {init}: the checkpoint's parameters: {exc}") from None
+    beside = Path(init).parent / RUN_JSON
+    try:  # the kind of task the checkpoint's run learned, if its run.json says
+        saved_kind = parse_json(beside.read_bytes(), RunJson).task if beside.is_file() else None
+    except (OSError, ValueError):
         saved_kind = None
     if saved_kind not in (None, kind):
         why = f"a {saved_kind} run, by the {RUN_JSON} beside it"
@@ -178,6 +188,55 @@ def _init_params(init, kind: str, task) -> ANMParams:
         f"only a task of its own kind: use --task {other}, or a checkpoint of {article} {kind} "
         f"run"
     )
+
+
+def check_fires(anm: ANM) -> None:
+    """Refuse a learner none of whose neurons fires on the task's input: every output would be
+    the silent one, and no cycle could change it (degenerate automata, e.g. thresholds that no
+    energy reaches)."""
+    if not anm.state.raster.any():
+        p = anm.params
+        raise OptionError(
+            f"no neuron of the {p.n_subnets}×{p.neurons_per_subnet} initial population fires on "
+            f"this input with these parameters (thresholds {list(p.thresholds)}, energies "
+            f"{list(p.energies)}, refractory_neuron {p.refractory_neuron}): learning could "
+            f"not change the output; lower thresholds or refractory_neuron, or raise energies "
+            f"or n_readin"
+        )
+
+
+#: Cycles after which the time estimate is made, if :data:`CALIBRATION_S` has not passed.
+CALIBRATION_CYCLES = 50
+
+
+class _Estimate:
+    """The time estimate of a run (:func:`anmrehab.resources.check_time`), made once on its
+    first cycles, before anything is written: after :data:`CALIBRATION_S` seconds or
+    :data:`CALIBRATION_CYCLES` cycles, or before the first write, whichever comes first."""
+
+    def __init__(self, what: str, go_ahead: bool, checked: Callable[[], object] | None = None):
+        self.what, self.go_ahead, self.done = what, go_ahead, False
+        self._checked = checked
+
+    def due(self, elapsed: float, cycles: int) -> bool:
+        return not self.done and (
+            self.go_ahead or elapsed >= CALIBRATION_S or cycles >= CALIBRATION_CYCLES
+        )
+
+    def check(self, elapsed: float, cycles: int, left: int) -> None:
+        if self.done or cycles < 1:
+            return
+        self.done = True
+        per_cycle = elapsed / cycles
+        check_time(
+            per_cycle * left,
+            what=self.what,
+            basis=f"{per_cycle * 1e3:,.2f} ms a cycle, measured on the first {cycles:,}",
+            fix="lower --cycles",
+            go_ahead=self.go_ahead,
+        )
+        if self._checked is not None:
+            self._checked()
 
 
 def _finite(x):
@@ -199,6 +258,8 @@ def learn_run(
     plot: bool = True,
     max_rows: int | None = None,
     force: bool = False,
+    go_ahead: bool = False,
+    checked: Callable[[], object] | None = None,
 ) -> RunResult:
     """Learn ``target`` from ``input`` for ``cycles`` cycles and write the run folder ``out``.
 
@@ -206,7 +267,10 @@ def learn_run(
     transfer learning. ``progress(cycle, total, best_dtw, cycles_per_second)`` is called after
     each cycle. Before any work the folder is checked (:func:`anmrehab.folders.check_output`:
     ``force`` writes into a folder holding other files), the inputs are read (at most
-    ``max_rows`` rows each) and the learner's memory is estimated (:func:`check_fits`).
+    ``max_rows`` rows each), the learner's memory is estimated (:func:`check_fits`), a
+    population none of whose neurons fires is refused (:func:`check_fires`), and a run
+    whose first cycles say it would take hours is refused unless ``go_ahead``; ``checked()``
+    is called once that estimate has passed (the command line starts its display then).
     """
     if cycles < 1:
         raise OptionError(f"--cycles must be ≥ 1, got {cycles}")
@@ -226,6 +290,7 @@ def learn_run(
     else:
         check_fits(params or default_params(kind), task)
         anm = ANM(task, params or default_params(kind), seed=seed)
+    check_fires(anm)
     carry = anm.state.carry_over[-1][1] if anm.state.carry_over else None
     meta = {
         "anmrehab_version": __version__,
@@ -235,7 +300,7 @@ def learn_run(
         "input": str(Path(input_path).resolve()),
         "target": str(Path(target_path).resolve()),
         "target_dt": tgt.dt,
-        "seed": seed,
+        "seed": None if init is not None else seed,  # a transfer continues the saved stream
         "init": None if init is None else str(Path(init).resolve()),
         "cycles": int(cycles),
         "cycles_done": 0,
@@ -256,8 +321,8 @@ def learn_run(
             [seed],
         ).to_dict(),
     }
-    make_output(out)
-    return _drive(anm, out, meta, progress, checkpoint_every, plot)
+    estimate = _Estimate(f"learning {cycles:,} cycles", go_ahead, checked)
+    return _drive(anm, out, meta, progress, checkpoint_every, plot, estimate, make_output)
 
 
 def resume_run(
@@ -268,61 +333,111 @@ def resume_run(
     checkpoint_every: int = 200,
     plot: bool = True,
     max_rows: int | None = None,
+    go_ahead: bool = False,
+    checked: Callable[[], object] | None = None,
 ) -> RunResult:
     """Continue the run in folder ``out`` (interrupted, or done and extended with ``cycles``);
-    the folder must be one :func:`learn_run` wrote, and writable."""
+    the folder must be one :func:`learn_run` wrote, and writable. The rest is refused if its
+    first cycles say it would take hours, unless ``go_ahead`` (``checked`` as in
+    :func:`learn_run`)."""
     out = check_resume(out, COMMAND)
-    try:
-        check_input_file(out / RUN_JSON, max_bytes=MAX_RUN_JSON_BYTES, raise_with="")
-        meta = json.loads((out / RUN_JSON).read_text())
-    except (OSError, ValueError) as exc:
-        raise OptionError(
-            f"--resume {out}: {RUN_JSON} is unreadable ({getattr(exc, 'msg', exc)}); the run "
-            f"cannot be continued: start a new one with --out"
-        ) from None
+    meta = read_json(
+        out / RUN_JSON,
+        RunJson,
+        what=f"the record of an `{COMMAND}` run",
+        fix="the run cannot be continued: start a new one with --out",
+        max_bytes=MAX_RUN_JSON_BYTES,
+    ).model_dump()
     if cycles is not None:
         if cycles < meta["cycles_done"]:
             raise OptionError(
                 f"--cycles {cycles} is fewer than the {meta['cycles_done']} already done"
             )
         meta["cycles"] = int(cycles)
+    try:
+        params = ANMParams.from_dict(meta["params"])
+    except OptionError as exc:
+        raise OptionError(
+            f"{out / RUN_JSON}: params: {exc}; the run cannot be continued: start a new one "
+            f"with --out"
+        ) from None
     inp = read_csv(meta["input"], max_rows=max_rows)
     tgt = read_csv(meta["target"], max_rows=max_rows)
     task = make_task(meta["task"], inp, tgt, name=Path(meta["target"]).stem, warn=False)
-    params = ANMParams.from_dict(meta["params"])
     check_fits(params, task)
     anm = ANM.load(out / CHECKPOINT, task, params)
     if anm.state.cycle - meta["start_cycle"] != meta["cycles_done"]:
         meta["cycles_done"] = anm.state.cycle - meta["start_cycle"]
-    return _drive(anm, out, meta, progress, checkpoint_every, plot)
+    left = meta["cycles"] - meta["cycles_done"]
+    estimate = _Estimate(f"the {left:,} cycles left", go_ahead, checked)
+    return _drive(anm, out, meta, progress, checkpoint_every, plot, estimate)
+
+
+def _undo(out: Path, existed: bool, before: set[str]) -> None:
+    """Remove what a run's first write put in ``out`` (and ``out``, if the run made it)."""
+    for name in set(os.listdir(out)) - before:
+        p = out / name
+        with contextlib.suppress(OSError):
+            shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
+    if not existed:
+        with contextlib.suppress(OSError):
+            out.rmdir()
 
 
 def _drive(
-    anm: ANM, out: Path, meta: dict, progress, checkpoint_every: int, plot: bool
+    anm: ANM,
+    out: Path,
+    meta: dict,
+    progress,
+    checkpoint_every: int,
+    plot: bool,
+    estimate: _Estimate,
+    make_folder: Callable[[Path], object] | None = None,
 ) -> RunResult:
+    """Run the cycles left, checkpointing; the folder is made (``make_folder``) only at the
+    first write, after the time estimate, so that a run refused by it leaves nothing."""
     total = meta["cycles"]
-    done = meta["cycles_done"]
+    done = start = meta["cycles_done"]
     wall0 = meta["wall_time_s"]
     t0 = time.perf_counter()
     status = "done"
+
+    def write(**kw) -> None:
+        nonlocal make_folder
+        estimate.check(time.perf_counter() - t0, done - start, total - done)
+        first = make_folder is not None
+        if first:
+            existed = out.exists()
+            before = set(os.listdir(out)) if existed else set()
+            make_folder(out)
+            make_folder = None
+        try:
+            _write_outputs(out, anm, meta, **kw)
+        except WriteError:
+            if first:  # the run's first files: leave the folder as it was (a full disk, say)
+                _undo(out, existed, before)
+            raise
+
     with _DeferredInterrupt() as intr:
         while done < total:
             anm.step()
             done += 1
             elapsed = time.perf_counter() - t0
+            if estimate.due(elapsed, done - start):
+                estimate.check(elapsed, done - start, total - done)
             if progress is not None:
                 progress(
                     done,
                     total,
                     anm.state.elite_fitness,
-                    (done - meta["cycles_done"]) / max(elapsed, 1e-9),
+                    (done - start) / max(elapsed, 1e-9),
                 )
             if intr.hit:
                 status = "interrupted"
                 break
             if checkpoint_every and done % checkpoint_every == 0 and done < total:
                 meta.update(cycles_done=done, wall_time_s=wall0 + elapsed)
-                _write_outputs(out, anm, meta, plot=False)
+                write(plot=False)
     elapsed = time.perf_counter() - t0
     hist = anm.state.history_fitness
     first = hist[meta["start_cycle"]] if len(hist) > meta["start_cycle"] else math.nan
@@ -339,7 +454,9 @@ def _drive(
         meta["final_over_best_constant"] = (
             final / meta["best_constant_dtw"] if meta["best_constant_dtw"] > 0 else None
         )
-    _write_outputs(out, anm, meta, plot=plot)
+    if status == "interrupted":
+        estimate.done = True  # an interrupted run is saved, however long the rest would take
+    write(plot=plot)
     release(out)
     return RunResult(
         out,

@@ -9,9 +9,7 @@ import warnings
 import pytest
 
 from anmrehab.anm import make_rng
-from anmrehab.cli import main
 from anmrehab.data.trsp import load_dataset
-from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.experiments.scales import SCALES
 from anmrehab.experiments.toronto.data import banner
 from anmrehab.plan.learn import budgets, learn_stages
@@ -21,27 +19,11 @@ from anmrehab.plan.request.settings import PlanRequest, TRSPSource
 from anmrehab.plan.robot.chain import robot_stages
 from anmrehab.plan.source.trsp import prepare_trsp
 from anmrehab.plan.write import write_plan
+from tests.helpers import run_cli
+
+__all__ = ["learned", "plan_with", "run_cli", "smoke_plan"]  # run_cli: tests/helpers.py
 
 COMMAND = "anmrehab plan --patient P04 --movement Fwr_Bck --side L --scale smoke --seed 0"
-
-
-def run_cli(argv, capsys):
-    """``anmrehab ARGV``: (exit status, stdout, stderr)."""
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
-@pytest.fixture(scope="session")
-def tiny_trsp(tmp_path_factory):
-    """The tiny synthetic TRSP stand-in (seed 0)."""
-    root = tmp_path_factory.mktemp("trsp")
-    write_synthetic(root, seed=0, profile="tiny")
-    return root
 
 
 @pytest.fixture(scope="session")

@@ -27,7 +27,8 @@ from anmrehab.plan.source.frame import (
     joint_central,
 )
 from anmrehab.plan.write import index_link, write_plan
-from tests.plan.conftest import plan_with, run_cli
+from tests.helpers import run_cli
+from tests.plan.conftest import plan_with
 
 LO, HI = joints.LIMITS_DEG[:5].T
 

@@ -11,7 +11,7 @@ from anmrehab.data.trajectory import Trajectory, write_csv
 from anmrehab.errors import DatasetError
 from anmrehab.plan.request.settings import RecordingsSource
 from anmrehab.plan.source.recordings import prepare_recordings, read_recording
-from tests.plan.conftest import run_cli
+from tests.helpers import run_cli
 
 N = 60
 

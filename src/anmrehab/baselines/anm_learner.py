@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -39,6 +38,7 @@ from anmrehab.baselines.base import (
     register,
 )
 from anmrehab.rehab.progressive import learn_stage
+from anmrehab.schema.base import option, validated
 
 __all__ = ["STALL_CYCLES", "ANMChain", "ANMLearner", "params_for"]
 
@@ -106,11 +106,11 @@ class ANMChain:
     evals_per_cycle=lambda params: int(params.n_subnets),
     chain=ANMChain,
 )
-@dataclass(frozen=True)
+@validated(label="anm")
 class ANMLearner:
     """The artificial neuromolecular system (docs/model.md), counted in fitness evaluations."""
 
-    params: ANMParams = field(default_factory=ANMParams)
+    params: ANMParams = option(doc="The ANM's parameters.", factory=ANMParams)
 
     kind = LEARNER
 

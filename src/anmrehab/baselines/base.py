@@ -24,6 +24,7 @@ does. They make one evaluation and ignore warm starts (``kind == "bound"``).
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import time
@@ -434,5 +435,16 @@ def learner_record(name: str) -> LearnerRecord:
 
 
 def make_learner(name: str, **options) -> Learner:
-    """The learner called ``name`` with ``options``; an unknown name suggests the closest."""
-    return learner_record(name).factory(**options)
+    """The learner called ``name`` with ``options``; an unknown name suggests the closest, and
+    so does an unknown option."""
+    cls = learner_record(name).factory
+    known = [f.name for f in dataclasses.fields(cls)] if dataclasses.is_dataclass(cls) else []
+    unknown = sorted(set(options) - set(known))
+    if unknown:
+        close = difflib.get_close_matches(unknown[0], known, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise OptionError(
+            f"learner {name!r} has no option {unknown[0]!r}{hint} (its options: "
+            f"{', '.join(known) or 'none'})"
+        )
+    return cls(**options)

@@ -14,7 +14,7 @@ from anmrehab.experiments.scales import SCALES
 from anmrehab.parallel import make_executor
 
 
-def compare(suite, scale, seeds, data, workers, scheduler, out, no_plot, force) -> None:
+def compare(suite, scale, seeds, data, workers, scheduler, out, no_plot, force, yes) -> None:
     for record in REGISTRY.values():
         record.require()
     t0, sc, console = start(
@@ -28,7 +28,7 @@ def compare(suite, scale, seeds, data, workers, scheduler, out, no_plot, force) 
     ):
         res = run_compare(
             suite, sc, n_seeds, out, ex, data=data, progress=on_run, report=True,
-            figures=not no_plot, force=force,
+            figures=not no_plot, force=force, go_ahead=yes,
         )  # fmt: skip
     lines = [runs_line(res, f"{res.plan.total:,} evaluations", time.perf_counter() - t0, ex)]
     for sec in res.results:

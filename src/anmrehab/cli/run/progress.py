@@ -9,7 +9,6 @@ are recorded and how to finish.
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from collections.abc import Callable
@@ -19,12 +18,23 @@ import click
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from anmrehab.cli.app import fail
+from anmrehab.cli.app import NOTICES, fail
 from anmrehab.errors import ClusterError
 from anmrehab.folders import check_output
 from anmrehab.parallel import parse_scheduler
+from anmrehab.schema.env import value as env_value
 
-__all__ = ["PRELOAD", "Display", "findings", "interval", "run_progress", "runs_line", "start"]
+__all__ = [
+    "LOG_WIDTH",
+    "PRELOAD",
+    "Display",
+    "console",
+    "findings",
+    "interval",
+    "run_progress",
+    "runs_line",
+    "start",
+]
 
 #: What a worker process imports once: the chain executor and everything it runs.
 PRELOAD = ("anmrehab.experiments.framework.chain",)
@@ -32,12 +42,20 @@ PRELOAD = ("anmrehab.experiments.framework.chain",)
 INTERVAL_S = 10.0
 
 
+#: The width of a console that is not a terminal (a log, a pipe): tables keep their natural
+#: width and lines are never wrapped, so that a log holds whole rows and one line per line.
+LOG_WIDTH = 10_000
+
+
+def console(*, stderr: bool = False) -> Console:
+    """A rich console for people: a terminal's width on a terminal, else :data:`LOG_WIDTH`."""
+    probe = Console(stderr=stderr)
+    return probe if probe.is_terminal else Console(stderr=stderr, width=LOG_WIDTH)
+
+
 def interval() -> float:
     """Seconds between progress lines in a log: ``ANMREHAB_PROGRESS_INTERVAL``, else 10."""
-    try:
-        return max(0.0, float(os.environ.get("ANMREHAB_PROGRESS_INTERVAL", INTERVAL_S)))
-    except ValueError:
-        return INTERVAL_S
+    return float(env_value("ANMREHAB_PROGRESS_INTERVAL"))
 
 
 def _clock(seconds: float) -> str:
@@ -47,7 +65,8 @@ def _clock(seconds: float) -> str:
 
 class Display:
     """One progress display: ``columns`` as a rich bar on a terminal; elsewhere
-    ``line(fields)`` printed as ``anmrehab: <line>`` every :func:`interval` seconds.
+    ``line(fields)`` printed as ``anmrehab: <line>`` every :func:`interval` seconds. Nothing
+    shows before the first :meth:`update`, which marks the end of the command's checks.
 
     ``fields`` hold ``completed`` and ``total`` (None: unknown, no percentage) and whatever
     the columns and the line read.
@@ -61,22 +80,31 @@ class Display:
         self._every = interval()
         self._bar = Progress(*columns, console=console) if self.terminal else None
         self._task = None
+        self._started = False
 
     def __enter__(self) -> Display:
+        return self
+
+    def _start(self) -> None:
+        """The first update: the command's checks are over and the work runs. Show what
+        they held (:data:`anmrehab.cli.app.NOTICES`), then the bar."""
+        self._started = True
+        NOTICES.release()
         if self._bar is not None:
             self._bar.__enter__()
             extra = {k: v for k, v in self.fields.items() if k not in ("completed", "total")}
             self._task = self._bar.add_task(
                 "", total=self.fields["total"], completed=self.fields["completed"], **extra
             )
-        return self
 
     def __exit__(self, *exc):
-        if self._bar is not None:
+        if self._bar is not None and self._started:
             self._bar.__exit__(*exc)
         return False
 
     def update(self, **fields) -> None:
+        if not self._started:
+            self._start()
         self.fields.update(fields)
         if self._bar is not None:
             self._bar.update(self._task, **fields)
@@ -150,7 +178,7 @@ def start(get_scale, scale: str, scheduler: str | None, out, command: str, force
     if scheduler is not None:
         parse_scheduler(scheduler)
     check_output(out, command, force=force, inputs=inputs)
-    return t0, sc, Console(stderr=True)
+    return t0, sc, console(stderr=True)
 
 
 def runs_line(outcome, amount: str, seconds: float, executor) -> str:

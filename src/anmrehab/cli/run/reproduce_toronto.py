@@ -17,7 +17,7 @@ from anmrehab.parallel import make_executor
 TORONTO_SCALES = SCALES.suite("toronto")
 
 
-def toronto(scale, seeds, trsp, bounds_scope, workers, scheduler, out, no_plot, force) -> None:
+def toronto(scale, seeds, trsp, bounds_scope, workers, scheduler, out, no_plot, force, yes) -> None:
     t0, sc, console = start(
         TORONTO_SCALES.get_scale, scale, scheduler, out, TORONTO, force, inputs=[trsp]
     )
@@ -30,8 +30,9 @@ def toronto(scale, seeds, trsp, bounds_scope, workers, scheduler, out, no_plot, 
         run_progress(console, label, out=out) as on_run,
     ):
         res = reproduce_toronto(
-            sc, n_seeds, out, ex, data, on_run, report=True, figures=not no_plot, force=force
-        )
+            sc, n_seeds, out, ex, data, on_run, report=True, figures=not no_plot, force=force,
+            go_ahead=yes,
+        )  # fmt: skip
     amount = f"≤ {res.plan.total:,} cycles"
     lines = [runs_line(res, amount, time.perf_counter() - t0, ex)]
     lines += findings(res, ("table13", "table22", "table24", "toronto_bounds"), prefix=True)

@@ -19,7 +19,7 @@ from anmrehab.parallel import make_executor
 WORLD_SCALES = SCALES.suite("world")
 
 
-def world(scale, seeds, workers, scheduler, out, no_plot, force) -> None:
+def world(scale, seeds, workers, scheduler, out, no_plot, force, yes) -> None:
     t0, sc, console = start(WORLD_SCALES.get_scale, scale, scheduler, out, WORLD, force)
     n_seeds = sc.default_seeds if seeds is None else seeds
     label = "of {task.total:,.0f} cycles"
@@ -28,8 +28,9 @@ def world(scale, seeds, workers, scheduler, out, no_plot, force) -> None:
         run_progress(console, label, out=out) as on_run,
     ):
         res = reproduce_world(
-            sc, n_seeds, out, ex, on_run, report=True, figures=not no_plot, force=force
-        )
+            sc, n_seeds, out, ex, on_run, report=True, figures=not no_plot, force=force,
+            go_ahead=yes,
+        )  # fmt: skip
     amount = f"{res.plan.total:,} cycles"
     lines = [runs_line(res, amount, time.perf_counter() - t0, ex)]
     lines += findings(res, ("table3", "table8"), prefix=False)

@@ -37,6 +37,7 @@ from anmrehab.data.trsp.names import (
     parse_task,
 )
 from anmrehab.errors import DatasetError
+from anmrehab.schema.files import SyntheticMarker, parse_json
 
 __all__ = [
     "DATA_FOLDER",
@@ -85,6 +86,15 @@ def locate(path) -> tuple[Path, Path]:
         f"expected the folder that holds {DATA_FOLDER}/, the {DATA_FOLDER} folder itself, "
         f"or a folder of subject folders named {SUBJECT_GRAMMAR}"
     )
+    try:
+        return _locate(p, expected)
+    except PermissionError as exc:
+        raise DatasetError(
+            f"{exc.filename or p}: cannot be read ({exc.strerror}); check its permissions"
+        ) from None
+
+
+def _locate(p: Path, expected: str) -> tuple[Path, Path]:
     if not p.exists():
         raise DatasetError(f"{p}: no such folder; {expected}")
     if not p.is_dir():
@@ -104,7 +114,12 @@ def locate(path) -> tuple[Path, Path]:
 
 
 def _children(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith("."))
+    try:
+        return sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith("."))
+    except OSError as exc:
+        raise DatasetError(
+            f"{folder}: cannot be read ({exc.strerror}); check its permissions"
+        ) from None
 
 
 def load_dataset(path, *, strict: bool = True) -> Dataset:
@@ -164,9 +179,14 @@ def load_dataset(path, *, strict: bool = True) -> Dataset:
     info = None
     if marker is not None:
         try:
-            info = json.loads(marker.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as exc:
-            warn(f"{marker}: unreadable ({exc}); the data is still treated as synthetic")
+            if marker.stat().st_size > MAX_MARKER_BYTES:
+                raise ValueError(f"larger than {MAX_MARKER_BYTES // 1024} KiB")
+            data = marker.read_bytes()
+            parse_json(data, SyntheticMarker)
+            info = json.loads(data)
+        except (OSError, ValueError, RecursionError) as exc:
+            why = exc.strerror if isinstance(exc, OSError) else exc
+            warn(f"{marker}: unreadable ({why}); the data is still treated as synthetic")
             info = {}
     demo = container / DEMOGRAPHICS_FILE
     return Dataset(
@@ -177,6 +197,10 @@ def load_dataset(path, *, strict: bool = True) -> Dataset:
         synthetic_info=info,
         demographics_path=demo if demo.is_file() else None,
     )
+
+
+#: The largest SYNTHETIC.json read (the generator's is about 1 KiB).
+MAX_MARKER_BYTES = 1 << 20
 
 
 def _find_marker(subjects_dir: Path, container: Path) -> Path | None:

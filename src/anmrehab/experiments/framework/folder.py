@@ -12,14 +12,13 @@ one whose report the folder holds.
 
 from __future__ import annotations
 
-import json
-
 from anmrehab.atomic import atomic_write_json
 from anmrehab.errors import OptionError
 from anmrehab.experiments.framework.plan import RUNS, RunPlan
 from anmrehab.folders import check_output, make_output, note_written
 from anmrehab.provenance import collect, machine
 from anmrehab.provenance import now as _now
+from anmrehab.schema.files import Manifest, read_json
 
 __all__ = ["MANIFEST", "begin", "finish", "open_folder"]
 
@@ -52,12 +51,12 @@ def open_folder(p: RunPlan, *, executor: str = "", force: bool = False, write: b
     now = _now()
     settings = p.settings()
     if path.is_file():
-        try:
-            old = json.loads(path.read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise OptionError(
-                f"{path}: unreadable manifest ({exc}); use a new --out folder"
-            ) from None
+        old = read_json(
+            path,
+            Manifest,
+            what="the manifest of an anmrehab reproduction",
+            fix="use a new --out folder",
+        ).model_dump()
         if old.get("settings") != settings:
             diffs = _diff(old.get("settings", {}), settings)
             raise OptionError(

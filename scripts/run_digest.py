@@ -156,9 +156,7 @@ def _grid(g):
 RUNS = {
     **{
         f"arm/{combo}/{decode}": (
-            lambda combo=combo, decode=decode: _plain(
-                arm(combo), P.replace(decode=decode), 3, 300
-            )
+            lambda combo=combo, decode=decode: _plain(arm(combo), P.replace(decode=decode), 3, 300)
         )
         for combo in ("shrug", "shrug+swing+side-lift+up-lift", "side-lift+up-lift")
         for decode in ("time", "index", "controls")

@@ -12,6 +12,7 @@ from anmrehab.anm.mutation import (
     mutate_population,
 )
 from anmrehab.anm.mutation_reference import (
+    mutate_masks_reference,
     mutate_neuron_reference,
     mutate_population_reference,
     pick,
@@ -94,6 +95,22 @@ def test_mask_mutation_keeps_one_copy_and_flips_at_least_one_bit(p_flip):
     mutate_masks(masks, best, p_flip, rng)
     assert np.array_equal(masks[0], best)
     assert ((masks[1:] != best).sum(axis=1) >= 1).all()
+
+
+@pytest.mark.parametrize("shape", [(8, 32), (3, 5), (2, 1), (16, 64)])
+def test_mask_mutation_kernel_matches_its_reference(shape):
+    for seed in range(40):
+        rng = np.random.default_rng(seed)
+        best = rng.random(shape[1]) < 0.5
+        p_flip = (0.0, 1 / 32, 0.3)[seed % 3]
+        fast, slow = np.zeros(shape, np.bool_), np.ones(shape, np.bool_)
+        r1, r2 = np.random.default_rng(100 + seed), np.random.default_rng(100 + seed)
+        for _ in range(3):  # each from the last
+            mutate_masks(fast, best, p_flip, r1)
+            mutate_masks_reference(slow, best, p_flip, r2)
+            assert np.array_equal(fast, slow)
+            best = fast[-1].copy()
+        assert r1.bit_generator.state == r2.bit_generator.state  # the same draws
 
 
 # ----------------------------------------------------------------------------- the twin

@@ -12,7 +12,7 @@ from numba import njit
 from anmrehab.anm.decoding import DECODINGS, affine_map, control_weights, value_range
 from anmrehab.anm.params import ANMParams
 
-__all__ = ["Decoder", "decode_subnet", "same_output"]
+__all__ = ["Decoder", "decode_candidates", "decode_into", "decode_subnet", "same_output"]
 
 
 @njit(cache=True, nogil=True)
@@ -23,33 +23,6 @@ def _nearest_knot_nb(num, den, k):
     if c > k - 1:
         return k - 1
     return c
-
-
-@njit(cache=True, nogil=True)
-def _decode_packed(raster, mask, consts, per_group, flags, weights, out):
-    """:func:`_decode_kernel` with its constants packed into three arrays (one numba call
-    with seven arguments is measurably cheaper than one with seventeen, and the decoder is
-    called for every candidate): ``consts`` = (delta_max, scale, gain, offset), ``per_group``
-    rows = (coef_a, coef_b, rest, v_lo, v_hi), ``flags`` = (silent_rest, mode, clip)."""
-    _decode_kernel(
-        raster,
-        mask,
-        out.shape[0],
-        consts[0],
-        consts[1],
-        consts[2],
-        consts[3],
-        per_group[0],
-        per_group[1],
-        flags[0] != 0,
-        per_group[2],
-        flags[1],
-        weights,
-        flags[2] != 0,
-        per_group[3],
-        per_group[4],
-        out,
-    )
 
 
 @njit(cache=True, nogil=True)
@@ -65,128 +38,233 @@ def same_output(a, b) -> bool:
     return True
 
 
+# ----------------------------------------------------------------------------- one group
+# A group's decoding in the steps of decode_reference: its intervals' values (and where they
+# sit), spread by index, the cells of the controls (by index or by time), the empty cells
+# filled, the controls turned into samples. A new decoding is one more step function and one
+# more mode below (with its reference in decoding.py and a parity test).
+
+
 @njit(cache=True, nogil=True)
-def _decode_kernel(
-    raster,
-    mask,
-    n_groups,
-    delta_max,
-    scale,
-    gain,
-    offset,
-    coef_a,
-    coef_b,
-    silent_rest,
-    rest,
-    mode,
-    weights,
-    clip,
-    v_lo,
-    v_hi,
-    out,
-):
-    n_neurons, n_steps = raster.shape
-    per = n_neurons // n_groups
-    n_out = out.shape[1]
-    k = weights.shape[0]
-    vals = np.empty(n_neurons * n_steps + 1)
-    mids = np.empty(n_neurons * n_steps + 1, np.int64)  # twice the interval midpoints
-    by_index = np.empty(n_out)
-    sums = np.empty(k)
-    counts = np.empty(k)
-    controls = np.empty(k)
-    merged = np.empty(n_steps, np.int64)
-    for g in range(n_groups):
-        a = coef_a[g]
-        b = coef_b[g]
-        n_spk = 0
-        prev = -1
-        m = 0
-        # the group's enabled neurons' spikes, merged: how many fire at each step
-        merged[:] = 0
-        for n in range(g * per, (g + 1) * per):
-            if mask[n]:
-                row = raster[n]
-                for t in range(n_steps):
-                    merged[t] += row[t]
-        for t in range(n_steps):
-            cnt = merged[t]
-            if cnt == 0:
-                continue
-            for _ in range(cnt):
-                if n_spk > 0:
-                    x = (t - prev) / delta_max
-                    if x > 1.0:
-                        x = 1.0
-                    vals[m] = a * (scale / (1.0 + np.exp(-gain * (x - 0.5) * 2.0)) + offset) + b
-                    mids[m] = t + prev
-                    m += 1
-                prev = t
-                n_spk += 1
-        if n_spk < 2:
-            if silent_rest:
-                v = rest[g]
-            else:
-                v = a * (scale / (1.0 + np.exp(-gain * 0.5 * 2.0)) + offset) + b
-            for j in range(n_out):
-                out[g, j] = v
+def group_values(raster, mask, lo, hi, a, b, consts, vals, mids, merged):
+    """The values of the intervals between the merged spikes of neurons ``lo..hi − 1``
+    (those enabled by ``mask``) into ``vals``, and twice their midpoints into ``mids``;
+    returns ``(number of values, number of spikes)``."""
+    n_steps = raster.shape[1]
+    delta_max, scale, gain, offset = consts[0], consts[1], consts[2], consts[3]
+    merged[:] = 0
+    for n in range(lo, hi):  # how many of the enabled neurons fire at each step
+        if mask[n]:
+            row = raster[n]
+            for t in range(n_steps):
+                merged[t] += row[t]
+    n_spk = 0
+    prev = -1
+    m = 0
+    for t in range(n_steps):
+        cnt = merged[t]
+        if cnt == 0:
             continue
-        # the m values spread over the n_out samples by index
-        for j in range(n_out):
-            if m == 1:
-                by_index[j] = vals[0]
-                continue
-            pos = j * (m - 1) / (n_out - 1) if n_out > 1 else 0.0
-            i0 = int(pos)
-            if i0 >= m - 1:
-                by_index[j] = vals[m - 1]
-            else:
-                f = pos - i0
-                by_index[j] = vals[i0] * (1.0 - f) + vals[i0 + 1] * f
-        if mode == 0:
-            for j in range(n_out):
-                out[g, j] = by_index[j]
+        for _ in range(cnt):
+            if n_spk > 0:
+                x = (t - prev) / delta_max
+                if x > 1.0:
+                    x = 1.0
+                vals[m] = a * (scale / (1.0 + np.exp(-gain * (x - 0.5) * 2.0)) + offset) + b
+                mids[m] = t + prev
+                m += 1
+            prev = t
+            n_spk += 1
+    return m, n_spk
+
+
+@njit(cache=True, nogil=True)
+def spread_by_index(vals, m, by_index):
+    """The m values spread evenly over the samples by index, linearly interpolated."""
+    n_out = by_index.shape[0]
+    for j in range(n_out):
+        if m == 1:
+            by_index[j] = vals[0]
             continue
-        for c in range(k):
-            sums[c] = 0.0
-            counts[c] = 0.0
-        if mode == 1:
-            den = n_out - 1 if n_out > 1 else 1
-            for j in range(n_out):
-                c = _nearest_knot_nb(j, den, k)
-                sums[c] += by_index[j]
-                counts[c] += 1.0
+        pos = j * (m - 1) / (n_out - 1) if n_out > 1 else 0.0
+        i0 = int(pos)
+        if i0 >= m - 1:
+            by_index[j] = vals[m - 1]
         else:
-            den = 2 * (n_steps - 1) if n_steps > 1 else 2
-            for i in range(m):
-                c = _nearest_knot_nb(mids[i], den, k)
-                sums[c] += vals[i]
-                counts[c] += 1.0
-        # cell means; empty cells: linear between non-empty neighbours, held at the ends
-        last = -1
+            f = pos - i0
+            by_index[j] = vals[i0] * (1.0 - f) + vals[i0 + 1] * f
+
+
+@njit(cache=True, nogil=True)
+def cells_by_index(by_index, sums, counts):
+    """``decode="controls"``: each sample into the cell of its nearest knot."""
+    n_out = by_index.shape[0]
+    k = sums.shape[0]
+    den = n_out - 1 if n_out > 1 else 1
+    for j in range(n_out):
+        c = _nearest_knot_nb(j, den, k)
+        sums[c] += by_index[j]
+        counts[c] += 1.0
+
+
+@njit(cache=True, nogil=True)
+def cells_by_time(vals, mids, m, n_steps, sums, counts):
+    """``decode="time"``: each interval's value into the cell of the knot nearest its
+    midpoint in the window."""
+    k = sums.shape[0]
+    den = 2 * (n_steps - 1) if n_steps > 1 else 2
+    for i in range(m):
+        c = _nearest_knot_nb(mids[i], den, k)
+        sums[c] += vals[i]
+        counts[c] += 1.0
+
+
+@njit(cache=True, nogil=True)
+def fill_controls(sums, counts, controls):
+    """Cell means; empty cells linear between non-empty neighbours, held at the ends."""
+    k = sums.shape[0]
+    last = -1
+    for c in range(k):
+        if counts[c] > 0:
+            controls[c] = sums[c] / counts[c]
+            if last < 0:
+                for e in range(c):
+                    controls[e] = controls[c]
+            elif c - last > 1:
+                for e in range(last + 1, c):
+                    f = (e - last) / (c - last)
+                    controls[e] = controls[last] * (1.0 - f) + controls[c] * f
+            last = c
+    for e in range(last + 1, k):
+        controls[e] = controls[last]
+
+
+@njit(cache=True, nogil=True)
+def controls_to_samples(controls, weights, clip, lo, hi, out_row):
+    """The K controls → the samples (``weights``, K × n_out), clipped for ``"smooth"``."""
+    k = controls.shape[0]
+    for j in range(out_row.shape[0]):
+        s = 0.0
         for c in range(k):
-            if counts[c] > 0:
-                controls[c] = sums[c] / counts[c]
-                if last < 0:
-                    for e in range(c):
-                        controls[e] = controls[c]
-                elif c - last > 1:
-                    for e in range(last + 1, c):
-                        f = (e - last) / (c - last)
-                        controls[e] = controls[last] * (1.0 - f) + controls[c] * f
-                last = c
-        for e in range(last + 1, k):
-            controls[e] = controls[last]
+            s += controls[c] * weights[c, j]
+        if clip:
+            if s < lo:
+                s = lo
+            elif s > hi:
+                s = hi
+        out_row[j] = s
+
+
+def scratch(n_neurons: int, n_steps: int, n_out: int, n_controls: int):
+    """Work arrays for decoding a subnet of ``n_neurons`` neurons over ``n_steps`` steps."""
+    return (
+        np.empty(n_neurons * n_steps + 1),  # values of the intervals
+        np.empty(n_neurons * n_steps + 1, np.int64),  # twice their midpoints
+        np.empty(n_steps, np.int64),  # merged spike counts
+        np.empty(n_out),  # values spread by index
+        np.empty((3, n_controls)),  # cell sums, cell counts, controls
+    )
+
+
+@njit(cache=True, nogil=True)
+def decode_group(raster, mask, g, consts, per_group, flags, weights, work, out_row):
+    """Group ``g`` of a subnet's raster (M, T) under ``mask`` into ``out_row`` (n_out,).
+
+    ``consts`` = (delta_max, scale, gain, offset), ``per_group`` rows = (coef_a, coef_b, rest,
+    v_lo, v_hi), ``flags`` = (silent_rest, mode, clip), ``work`` from :func:`scratch`."""
+    vals, mids, merged, by_index, cells = work
+    n_groups = per_group.shape[1]
+    per = raster.shape[0] // n_groups
+    n_out = out_row.shape[0]
+    a = per_group[0, g]
+    b = per_group[1, g]
+    m, n_spk = group_values(raster, mask, g * per, (g + 1) * per, a, b, consts, vals, mids, merged)
+    if n_spk < 2:  # a silent group
+        if flags[0] != 0:
+            v = per_group[2, g]
+        else:
+            v = a * (consts[1] / (1.0 + np.exp(-consts[2] * 0.5 * 2.0)) + consts[3]) + b
         for j in range(n_out):
-            s = 0.0
-            for c in range(k):
-                s += controls[c] * weights[c, j]
-            if clip:
-                if s < v_lo[g]:
-                    s = v_lo[g]
-                elif s > v_hi[g]:
-                    s = v_hi[g]
-            out[g, j] = s
+            out_row[j] = v
+        return
+    spread_by_index(vals, m, by_index)
+    mode = flags[1]
+    if mode == 0:  # "index"
+        for j in range(n_out):
+            out_row[j] = by_index[j]
+        return
+    sums, counts, controls = cells[0], cells[1], cells[2]
+    sums[:] = 0.0
+    counts[:] = 0.0
+    if mode == 1:  # "controls"
+        cells_by_index(by_index, sums, counts)
+    else:  # "time"
+        cells_by_time(vals, mids, m, raster.shape[1], sums, counts)
+    fill_controls(sums, counts, controls)
+    controls_to_samples(controls, weights, flags[2] != 0, per_group[3, g], per_group[4, g], out_row)
+
+
+@njit(cache=True, nogil=True)
+def decode_into(raster, mask, consts, per_group, flags, weights, work, out):
+    """Every group of one subnet into ``out`` (G, n_out)."""
+    for g in range(out.shape[0]):
+        decode_group(raster, mask, g, consts, per_group, flags, weights, work, out[g])
+
+
+@njit(cache=True, nogil=True)
+def _group_unchanged(raster, mask, base_raster, base_mask, lo, hi):
+    """Whether neurons ``lo..hi − 1`` decode as in the base: the same mask bits, and the
+    same spike trains where enabled."""
+    for n in range(lo, hi):
+        if mask[n] != base_mask[n]:
+            return False
+        if mask[n]:
+            a = raster[n]
+            b = base_raster[n]
+            for t in range(a.shape[0]):
+                if a[t] != b[t]:
+                    return False
+    return True
+
+
+@njit(cache=True, nogil=True)
+def decode_candidates(
+    rasters,
+    masks,
+    base_raster,
+    base_mask,
+    base_out,
+    consts,
+    per_group,
+    flags,
+    weights,
+    work,
+    outs,
+    same,
+):
+    """Decode candidates i = 0 .. len(outs) − 1: candidate i is ``rasters[i]`` under
+    ``masks[i]`` (a single raster or mask is shared by all). A group whose mask bits and
+    enabled spike trains are the base's (the elite's, whose output is ``base_out``) takes the
+    base's output as it is; the others are decoded. ``same[i]``: the whole output equals the
+    base's, value for value (as :func:`same_output`)."""
+    n_groups = base_out.shape[0]
+    per = base_raster.shape[0] // n_groups
+    for i in range(outs.shape[0]):
+        raster = rasters[i] if rasters.shape[0] > 1 else rasters[0]
+        mask = masks[i] if masks.shape[0] > 1 else masks[0]
+        equal = True
+        for g in range(n_groups):
+            row = outs[i, g]
+            if _group_unchanged(raster, mask, base_raster, base_mask, g * per, (g + 1) * per):
+                row[:] = base_out[g]
+            else:
+                decode_group(raster, mask, g, consts, per_group, flags, weights, work, row)
+            if equal:
+                for j in range(row.shape[0]):
+                    if row[j] != base_out[g, j]:
+                        equal = False
+                        break
+        same[i] = equal
 
 
 class Decoder:
@@ -218,12 +296,50 @@ class Decoder:
             np.stack([self.coef_a, self.coef_b, self.rest, self.v_lo, self.v_hi])
         )
         self._flags = np.array([int(self.silent_rest), self.mode, int(self.clip)], np.int64)
+        self._k = params.n_controls
+        self._work = None
+
+    def _scratch(self, raster: np.ndarray):
+        per, steps = raster.shape[-2] // self.n_groups, raster.shape[-1]
+        w = self._work
+        if w is None or w[0].shape[0] != per * steps + 1 or w[2].shape[0] != steps:
+            w = self._work = scratch(per, steps, self.n_out, self._k)
+        return w
 
     def __call__(self, raster: np.ndarray, mask: np.ndarray, out: np.ndarray | None = None):
+        """The (G, n_out) output of one subnet's raster (M, T) under ``mask``."""
         if out is None:
             out = np.empty((self.n_groups, self.n_out))
-        _decode_packed(raster, mask, self._consts, self._per_group, self._flags, self.weights, out)
+        decode_into(
+            raster,
+            mask,
+            self._consts,
+            self._per_group,
+            self._flags,
+            self.weights,
+            self._scratch(raster),
+            out,
+        )
         return out
+
+    def candidates(self, rasters, masks, base_raster, base_mask, base_out, outs, same) -> None:
+        """Decode candidates into ``outs`` (C, G, n_out), reusing the base's groups where
+        they are unchanged; ``same`` (C,) says which equal the base's output
+        (:func:`decode_candidates`)."""
+        decode_candidates(
+            rasters,
+            masks,
+            base_raster,
+            base_mask,
+            base_out,
+            self._consts,
+            self._per_group,
+            self._flags,
+            self.weights,
+            self._scratch(base_raster),
+            outs,
+            same,
+        )
 
 
 def decode_subnet(raster, mask, n_out, params, sigmoid, bounds, rest):

@@ -27,16 +27,11 @@ from collections.abc import Callable
 import numpy as np
 
 from anmrehab.anm.checkpoint import load_checkpoint, save_checkpoint
-from anmrehab.anm.cytoskeleton import (
-    rule_args,
-    simulate_population,
-    simulate_population_parallel,
-)
-from anmrehab.anm.decoder import same_output
 from anmrehab.anm.encoding import Decoder, encode_input
 from anmrehab.anm.genome import random_genome
 from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_population
 from anmrehab.anm.params import ANMParams
+from anmrehab.anm.simulation import Automaton
 from anmrehab.anm.state import CYTOSKELETAL, LEVELS, REFERENCE, ANMState, level_of
 from anmrehab.anm.task import Task
 from anmrehab.errors import OptionError, ShapeError
@@ -66,8 +61,12 @@ class ANM:
         self.params = params if params is not None else ANMParams()
         self.parallel = parallel
         self.use_cache = use_cache
-        self._sim = simulate_population_parallel if parallel else simulate_population
-        self._rules = rule_args(self.params)
+        self._auto = Automaton(self.params, parallel=parallel, incremental=use_cache)
+        self._elite_out: np.ndarray | None = None  # the elite's output under the best mask
+        self._outs: np.ndarray | None = None  # the candidates' outputs of the last cycle
+        self._same: np.ndarray | None = None
+        self._classes: list[np.ndarray] = []  # the class each copy mutates, by cycle mod 4
+        self._touched = np.zeros((0, 0), np.bool_)
         if state is not None:
             self.state = state
             self.task = None
@@ -104,6 +103,7 @@ class ANM:
         self.task = task
         self._decoder = self._make_decoder(task)
         self._simulate(np.ones((p.n_subnets, m), np.bool_))
+        self._auto.follow(self.state.elite, lines)
 
     # ------------------------------------------------------------------ task handling
     def _check_task(self, task: Task) -> None:
@@ -143,6 +143,7 @@ class ANM:
         lines = encode_input(task.input_points, task.input_bounds, p.levels)
         self.task = task
         self._decoder = self._make_decoder(task)
+        self._forget_outputs()
         if lines.shape != st.input_lines.shape or not np.array_equal(lines, st.input_lines):
             st.input_lines = lines
             t_steps = p.window(lines.shape[0])
@@ -151,6 +152,7 @@ class ANM:
             st.elite_raster = np.zeros((m, t_steps), np.uint8)
             self._simulate(np.ones((s, m), np.bool_))
             self._simulate_elite()
+        self._auto.follow(st.elite, st.input_lines)
         if math.isfinite(st.elite_fitness) or st.cycle > 0:
             st.elite_fitness = self._fitness(st.elite_raster, st.mask)
         if record:
@@ -160,17 +162,13 @@ class ANM:
     # ------------------------------------------------------------------ simulation
     def _simulate(self, which: np.ndarray) -> int:
         st = self.state
-        return self._sim(*st.genome.arrays(), which, st.input_lines, *self._rules, st.raster)
+        return self._auto.simulate(st.genome, which, st.input_lines, st.raster)
 
     def _simulate_elite(self) -> None:
         st = self.state
         raster = st.elite_raster[None]
-        simulate_population(
-            *(a[None] for a in st.elite.arrays()),
-            np.ones(raster.shape[:2], np.bool_),
-            st.input_lines,
-            *rule_args(self.params),
-            raster,
+        self._auto.simulate(
+            st.elite[None], np.ones(raster.shape[:2], np.bool_), st.input_lines, raster
         )
 
     # ------------------------------------------------------------------ evaluation
@@ -181,21 +179,40 @@ class ANM:
     def _fitness(self, raster: np.ndarray, mask: np.ndarray) -> float:
         return float(self.task.fitness(self._decoder(raster, mask)))
 
-    def _scores(self, pairs) -> np.ndarray:
-        """Fitness of each (raster, mask). With ``skip_repeats``, an output identical to the
-        elite's is given the elite's known fitness without scoring it again (the fitness is a
-        function of the output alone), so it costs no fitness evaluation."""
+    def _forget_outputs(self) -> None:
+        """The decoded outputs kept between cycles are stale (a new task or decoder)."""
+        self._elite_out = None
+        self._outs = None
+
+    def _elite_output(self) -> np.ndarray:
+        """The elite's decoded output under the best mask, decoded once per change of either."""
+        if self._elite_out is None:
+            st = self.state
+            self._elite_out = self._decoder(st.elite_raster, st.mask)
+        return self._elite_out
+
+    def _scores(self, rasters: np.ndarray, masks: np.ndarray) -> np.ndarray:
+        """Fitness of each candidate: ``rasters[i]`` under ``masks[i]`` (one raster or one
+        mask is shared by all). A group unchanged from the elite's (the same enabled spike
+        trains, the same mask bits) takes the elite's decoded output instead of being decoded
+        again. With ``skip_repeats``, an output identical to the elite's is given the elite's
+        known fitness without scoring it again (the fitness is a function of the output
+        alone), so it costs no fitness evaluation."""
         st = self.state
         known = self.params.skip_repeats and math.isfinite(st.elite_fitness)
-        elite = self._decoder(st.elite_raster, st.mask).copy() if known else None
-        fits = []
-        for raster, mask in pairs:
-            seqs = self._decoder(raster, mask)
-            if known and same_output(seqs, elite):
-                fits.append(st.elite_fitness)
-            else:
-                fits.append(float(self.task.fitness(seqs)))
-        return np.array(fits)
+        n = max(rasters.shape[0], masks.shape[0])
+        if self._outs is None or self._outs.shape[0] < n:
+            self._outs = np.empty((n, self._decoder.n_groups, self._decoder.n_out))
+            self._same = np.empty(n, np.bool_)
+        outs, same = self._outs[:n], self._same[:n]
+        self._decoder.candidates(
+            rasters, masks, st.elite_raster, st.mask, self._elite_output(), outs, same
+        )
+        fits = np.empty(n)
+        fitness = self.task.fitness
+        for i in range(n):
+            fits[i] = st.elite_fitness if known and same[i] else float(fitness(outs[i]))
+        return fits
 
     def best_sequences(self) -> np.ndarray:
         """The elite's output sequences (e.g. motor angles) under the best mask."""
@@ -229,19 +246,28 @@ class ANM:
         st, p = self.state, self.params
         n_sub, m = st.raster.shape[:2]
         # I. evaluate every subnet under the best mask
-        fits = self._scores((st.raster[s], st.mask) for s in range(n_sub))
+        fits = self._scores(st.raster, st.mask[None])
         b = int(np.argmin(fits))
         if fits[b] < st.elite_fitness:  # an equal DTW does not replace the elite
             st.elite = st.genome[b].copy()
             st.elite_raster = st.raster[b].copy()
             st.elite_fitness = float(fits[b])
+            self._elite_out = self._outs[b].copy()
+            self._auto.follow(st.elite, st.input_lines)
         # II. copy the elite (and its spike trains) into every subnet
         st.genome[:] = st.elite
         st.raster[:] = st.elite_raster[None]
         # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4
-        classes = np.array([-1] + [(j + st.cycle) % N_CLASSES for j in range(1, n_sub)], np.int64)
+        if self._touched.shape != (n_sub, m):
+            self._touched = np.zeros((n_sub, m), np.bool_)
+            self._classes = [  # copy 0 is not mutated
+                np.array([-1] + [(j + c) % N_CLASSES for j in range(1, n_sub)], np.int64)
+                for c in range(N_CLASSES)
+            ]
+        classes = self._classes[st.cycle % N_CLASSES]
         uniforms = st.rng.random((n_sub, m, UNIFORMS_PER_NEURON))
-        touched = np.zeros((n_sub, m), np.bool_)
+        touched = self._touched
+        touched[:] = False
         g = st.genome
         mutate_population(
             g.ctype,
@@ -257,16 +283,19 @@ class ANM:
         )
         if not self.use_cache:  # re-simulate everyone: slower, and the same result
             touched[:] = True
-        self._simulate(touched)
+            self._simulate(touched)
+        else:
+            self._auto.offspring(st.genome, touched, st.elite, st.input_lines, st.raster)
 
     def _reference_cycle(self) -> None:
         st, p = self.state, self.params
         # I. evaluate each high-level neuron's mask on the elite (its trains are cached)
-        fits = self._scores((st.elite_raster, mk) for mk in st.masks)
+        fits = self._scores(st.elite_raster[None], st.masks)
         b = int(np.argmin(fits))
         if fits[b] < st.elite_fitness:
             st.mask = st.masks[b].copy()
             st.elite_fitness = float(fits[b])
+            self._elite_out = self._outs[b].copy()
         # II + III. copy the best mask to every high-level neuron and mutate all but one
         mutate_masks(st.masks, st.mask, p.p_mask_flip, st.rng)
 

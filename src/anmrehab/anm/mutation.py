@@ -19,7 +19,14 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["N_CLASSES", "UNIFORMS_PER_NEURON", "mutate_masks", "mutate_population"]
+__all__ = [
+    "N_CLASSES",
+    "UNIFORMS_PER_NEURON",
+    "apply_mask_flips",
+    "mask_draws",
+    "mutate_masks",
+    "mutate_population",
+]
 
 N_CLASSES = 4
 CLASS_NAMES = ("MAP", "component type", "readin enzyme", "readout enzyme")
@@ -155,18 +162,41 @@ def mutate_population(
             )
 
 
+def mask_draws(h: int, m: int, p_flip: float, rng: np.random.Generator):
+    """The random numbers one mask mutation draws: each bit of the ``h`` × ``m`` masks flips
+    with ``p_flip``, and one bit per row (``forced``) flips if none of the row's would."""
+    flips = rng.random((h, m)) < p_flip
+    forced = rng.integers(0, m, size=h)
+    return flips, forced
+
+
+@njit(cache=True, nogil=True)
+def apply_mask_flips(masks, best, flips, forced):
+    """Copy ``best`` into every row of ``masks`` and flip rows 1.. by ``flips`` (at least
+    ``forced`` in a row with no flip); the kernel of :func:`mutate_masks`."""
+    h, m = masks.shape
+    for i in range(h):
+        for j in range(m):
+            masks[i, j] = best[j]
+    for i in range(1, h):
+        some = False
+        for j in range(m):
+            some |= flips[i, j]
+        if not some:
+            flips[i, forced[i]] = True
+        for j in range(m):
+            masks[i, j] ^= flips[i, j]
+
+
 def mutate_masks(
     masks: np.ndarray, best: np.ndarray, p_flip: float, rng: np.random.Generator
 ) -> None:
     """Copy ``best`` into every row of ``masks``; flip bits in rows 1.. (at least one each).
 
-    Row 0 stays an unmutated copy of the best mask, so the best is never lost.
+    Row 0 stays an unmutated copy of the best mask, so the best is never lost. The draws are
+    :func:`mask_draws`'; :func:`anmrehab.anm.mutation_reference.mutate_masks_reference` is
+    the readable twin.
     """
     h, m = masks.shape
-    masks[:] = best[None, :]
-    flips = rng.random((h, m)) < p_flip
-    forced = rng.integers(0, m, size=h)
-    for i in range(1, h):
-        if not flips[i].any():
-            flips[i, forced[i]] = True
-        masks[i] ^= flips[i]
+    flips, forced = mask_draws(h, m, p_flip, rng)
+    apply_mask_flips(masks, best, flips, forced)

@@ -19,13 +19,23 @@ if ``decide < p_neuron``, in its copy's class:
    to.
 
 A move that has nothing to act on (no enzyme, no free site, a single input line) does nothing.
+
+**Masks** (the reference level, docs/model.md §6): every high-level neuron gets a copy of the
+best mask; rows 1.. then flip each bit with ``p_flip``, and a row in which no bit would flip
+flips one bit drawn for it (:func:`mutate_masks_reference`, twin of
+:func:`anmrehab.anm.mutation.mutate_masks`, from the same draws).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["mutate_neuron_reference", "mutate_population_reference", "pick"]
+__all__ = [
+    "mutate_masks_reference",
+    "mutate_neuron_reference",
+    "mutate_population_reference",
+    "pick",
+]
 
 MAP, COMPONENT_TYPE, READIN, READOUT = range(4)
 
@@ -115,3 +125,15 @@ def mutate_population_reference(
             touched[s, n] = True
             genome = (ctype[s, n], map_h[s, n], map_v[s, n], readin[s, n], readout[s, n])
             mutate_neuron_reference(*genome, int(classes[s]), u1, u2, u3, n_lines)
+
+
+def mutate_masks_reference(masks, best, p_flip, rng) -> None:
+    """Copy ``best`` into every row of ``masks``; flip bits in rows 1.. (at least one each)."""
+    h, m = masks.shape
+    masks[:] = best[None, :]
+    flips = rng.random((h, m)) < p_flip  # the draws of anmrehab.anm.mutation.mask_draws
+    forced = rng.integers(0, m, size=h)
+    for i in range(1, h):
+        if not flips[i].any():
+            flips[i, forced[i]] = True
+        masks[i] ^= flips[i]

@@ -28,10 +28,14 @@ from numba import njit
 from numba.cpython.unsafe.numbers import trailing_zeros
 
 __all__ = [
+    "advance",
     "energy_planes",
     "fits",
-    "record_neurons",
+    "restore",
+    "setup_neuron",
+    "simulate_neuron",
     "simulate_population_bits",
+    "workspace",
 ]
 
 ONE = np.uint64(1)
@@ -59,131 +63,159 @@ def fits(params) -> bool:
 
 
 # ----------------------------------------------------------------------------- a neuron
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _bit(s):
     return ONE << np.uint64(s)
 
 
+# ----------------------------------------------------------------------------- a neuron's tables
+# A neuron's workspace ``ws`` (:func:`workspace`) holds its static tables and its state:
+#   kind (ns,) int8            the site's type (0 empty, 1 C1, 2 C2, 3 C3)
+#   vn (ns,) uint64            the word of the site's vertical neighbours of its own type
+#   nb4 (ns, 4) int8           the sites its MAPs pass energy to (right, left, down, up; −1)
+#   ints (5, ns) int64         rows ENERGY, INFLIGHT (energy arriving next step), REFRACTORY
+#                              (the last step the site is refractory), ENZ_SITE, ENZ_LINE
+#                              (the readin enzymes, row-major)
+#   pend (dmax + 1,) uint64    a ring of the same-type activations pending for the next steps
+#   reg (4,) uint64            [sites holding energy, sites with energy in flight, readout
+#                              word, number of readin enzymes]
+ENERGY, INFLIGHT, REFRACTORY, ENZ_SITE, ENZ_LINE = range(5)
+CHARGED, ARRIVING, READOUT, N_ENZ = range(4)
+
+
+@njit(cache=True, nogil=True)
+def workspace(ns, delays):
+    """A workspace (see above) for neurons of ``ns`` ≤ 64 sites, reused from neuron to neuron."""
+    dmax = 1
+    for i in range(3):
+        if delays[i] > dmax:
+            dmax = delays[i]
+    kind = np.zeros(ns, np.int8)
+    vn = np.zeros(ns, np.uint64)
+    nb4 = np.full((ns, 4), -1, np.int8)
+    ints = np.zeros((5, ns), np.int64)
+    pend = np.zeros(dmax + 1, np.uint64)
+    reg = np.zeros(4, np.uint64)
+    return kind, vn, nb4, ints, pend, reg
+
+
 @njit(cache=True, nogil=True, inline="always")
-def site_tables(map_h, map_v, kind, vn, nb4, r, c):
-    """Set ``vn`` and ``nb4`` of site (r, c) from the MAPs and the sites' types ``kind``:
-    ``vn[s]``, the word of its vertical neighbours of its own type (where its activation
-    propagates); ``nb4[s, q]``, the sites its MAPs pass energy to (right, left, down, up;
-    −1 for none), in the event-driven kernel's order. (No integer division: one costs more
-    than the rest of a site.)"""
-    g = map_h.shape[0]
+def site_entry(ctype, map_h, map_v, r, c):
+    """Site (r, c)'s table entries from a genome: ``(vn, right, left, down, up)``: the word of
+    its vertical neighbours of its own type (where its activation propagates) and the sites
+    its MAPs pass energy to (−1 for none), in the event-driven kernel's order. (No integer
+    division: one costs more than the rest of a site.)"""
+    g = ctype.shape[0]
     rm = r - 1 if r > 0 else g - 1
     rp = r + 1 if r < g - 1 else 0
     cm = c - 1 if c > 0 else g - 1
     cp = c + 1 if c < g - 1 else 0
-    s = r * g + c
-    up = rm * g + c
-    dn = rp * g + c
-    k = kind[s]
+    k = ctype[r, c]
     m = ZERO
     if k != 0:
-        if kind[up] == k:
-            m |= _bit(up)
-        if kind[dn] == k:
-            m |= _bit(dn)
+        if ctype[rm, c] == k:
+            m |= _bit(rm * g + c)
+        if ctype[rp, c] == k:
+            m |= _bit(rp * g + c)
+    right = _receiver(k, map_h[r, c], ctype[r, cp], r * g + cp)
+    left = _receiver(k, map_h[r, cm], ctype[r, cm], r * g + cm)
+    down = _receiver(k, map_v[r, c], ctype[rp, c], rp * g + c)
+    up = _receiver(k, map_v[rm, c], ctype[rm, c], rm * g + c)
+    return m, right, left, down, up
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _receiver(k, linked, kk, nb):
+    """A MAP passes energy from a site of type ``k`` to a non-empty site of another type."""
+    return nb if linked and k != 0 and kk != 0 and kk != k else -1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def site_tables(ctype, map_h, map_v, kind, vn, nb4, r, c):
+    """Set site (r, c)'s entries of the tables ``kind``, ``vn`` and ``nb4`` (:func:`site_entry`)."""
+    s = r * ctype.shape[0] + c
+    m, right, left, down, up = site_entry(ctype, map_h, map_v, r, c)
+    kind[s] = ctype[r, c]
     vn[s] = m
-    for q in range(4):
-        if q == 0:
-            linked = map_h[r, c]
-            nb = r * g + cp
-        elif q == 1:
-            linked = map_h[r, cm]
-            nb = r * g + cm
-        elif q == 2:
-            linked = map_v[r, c]
-            nb = dn
-        else:
-            linked = map_v[rm, c]
-            nb = up
-        kk = kind[nb]
-        nb4[s, q] = nb if linked and k != 0 and kk != 0 and kk != k else -1
+    nb4[s, 0] = right
+    nb4[s, 1] = left
+    nb4[s, 2] = down
+    nb4[s, 3] = up
 
 
-@njit(cache=True, nogil=True)
-def enzymes(ctype, readin, enz_site, enz_line):
-    """The readin enzymes (on non-empty sites) as ``(enz_site, enz_line)`` in row-major
-    order; returns their number."""
+@njit(cache=True, nogil=True, inline="always")
+def enzymes(ctype, readin, ints):
+    """The readin enzymes (on non-empty sites), row-major, into ``ints``; their number."""
     g = ctype.shape[0]
     n_enz = 0
     for r in range(g):
         for c in range(g):
             if ctype[r, c] != 0 and readin[r, c] >= 0:
-                enz_site[n_enz] = r * g + c
-                enz_line[n_enz] = readin[r, c]
+                ints[ENZ_SITE, n_enz] = r * g + c
+                ints[ENZ_LINE, n_enz] = readin[r, c]
                 n_enz += 1
     return n_enz
 
 
-@njit(cache=True, nogil=True)
-def setup_neuron(ctype, map_h, map_v, readin, readout, kind, vn, nb4, enz_site, enz_line):
-    """Fill one neuron's static tables from its genome (``kind[s]``, the site's type, and
-    those of :func:`site_tables` and :func:`enzymes`); return ``(readout word, n_enz)``."""
+@njit(cache=True, nogil=True, inline="always")
+def setup_neuron(ctype, map_h, map_v, readin, readout, ws):
+    """Fill the static tables of ``ws`` from one neuron's genome (G, G arrays)."""
+    kind, vn, nb4, ints, _, reg = ws
     g = ctype.shape[0]
     ro = ZERO
     for r in range(g):
         for c in range(g):
-            s = r * g + c
-            kind[s] = ctype[r, c]
             if readout[r, c]:
-                ro |= _bit(s)
-    for r in range(g):
-        for c in range(g):
-            site_tables(map_h, map_v, kind, vn, nb4, r, c)
-    return ro, enzymes(ctype, readin, enz_site, enz_line)
+                ro |= _bit(r * g + c)
+            site_tables(ctype, map_h, map_v, kind, vn, nb4, r, c)
+    reg[READOUT] = ro
+    reg[N_ENZ] = np.uint64(enzymes(ctype, readin, ints))
 
 
-@njit(cache=True, nogil=True)
-def input_word(k, input_lines, enz_site, enz_line, n_enz):
+@njit(cache=True, nogil=True, inline="always")
+def input_word(k, input_lines, ints, n_enz):
     """The readin enzymes that input point ``k`` activates, as a word."""
     l0 = input_lines[k, 0]
     l1 = input_lines[k, 1]
     l2 = input_lines[k, 2]
     w = ZERO
     for e in range(n_enz):
-        ln = enz_line[e]
+        ln = ints[ENZ_LINE, e]
         if ln == l0 or ln == l1 or ln == l2:
-            w |= _bit(enz_site[e])
+            w |= _bit(ints[ENZ_SITE, e])
     return w
 
 
-@njit(cache=True, nogil=True)
-def workspace(ns, delays):
-    """Scratch state for one neuron of ``ns`` sites, reused from neuron to neuron: ``ints``
-    rows (kind, energy, energy in flight, last refractory step, readin sites, readin lines),
-    ``nb4`` (the MAP receivers), ``vn`` (the same-type neighbours), ``pend`` (a ring of
-    pending same-type activations, one word a step) and ``reg`` (the words of the sites
-    holding energy and of those with energy in flight)."""
-    dmax = 1
-    for i in range(3):
-        if delays[i] > dmax:
-            dmax = delays[i]
-    ints = np.zeros((6, ns), np.int64)
-    nb4 = np.empty((ns, 4), np.int64)
-    vn = np.zeros(ns, np.uint64)
-    pend = np.zeros(dmax + 1, np.uint64)
-    reg = np.zeros(2, np.uint64)
-    return ints, nb4, vn, pend, reg
-
-
-@njit(cache=True, nogil=True)
+# ----------------------------------------------------------------------------- state
+@njit(cache=True, nogil=True, inline="always")
 def reset(ws):
-    """A neuron at rest: no energy, nothing refractory, pending or in flight."""
-    ints, _, _, pend, reg = ws
+    """A neuron at rest: no energy, nothing refractory, pending or in flight. (Energies and
+    energy in flight are zero outside the words ``reg[CHARGED]`` and ``reg[ARRIVING]``.)"""
+    _, _, _, ints, pend, reg = ws
+    _clear(ints, reg)
     for i in range(ints.shape[1]):
-        ints[1, i] = 0
-        ints[2, i] = 0
-        ints[3, i] = -1
+        ints[REFRACTORY, i] = -1
     pend[:] = ZERO
-    reg[0] = ZERO
-    reg[1] = ZERO
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
+def _clear(ints, reg):
+    """Zero the energies and the energy in flight (only their words' sites hold any)."""
+    x = reg[CHARGED]
+    while x:
+        s = trailing_zeros(x)
+        x &= x - ONE
+        ints[ENERGY, s] = 0
+    x = reg[ARRIVING]
+    while x:
+        s = trailing_zeros(x)
+        x &= x - ONE
+        ints[INFLIGHT, s] = 0
+    reg[CHARGED] = ZERO
+    reg[ARRIVING] = ZERO
+
+
+@njit(cache=True, nogil=True, inline="always")
 def same_energy(charged, energy, rec, t):
     """Whether the energies (``energy`` on the sites of the word ``charged``) equal those
     recorded after step ``t`` in ``rec``."""
@@ -206,12 +238,74 @@ def same_energy(charged, energy, rec, t):
     return True
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
+def restore(t, ws, rec, out, delays, energies, refractory_site, refractory_neuron):
+    """Put the neuron of ``ws`` (its tables set up) into the state before step ``t`` that
+    the record ``rec`` and the firings ``out`` describe; return its last firing step (as far
+    as it still matters). Energies come from the record after step t − 1; refractory sites,
+    pending same-type activations and energy in flight from the accepted sites of the steps
+    before, through this neuron's tables (which must agree with the recorded neuron's on
+    those sites). A refractory step left from an earlier state is harmless if that state was
+    this neuron's at an earlier step and in the record's state then (as when
+    :mod:`anmrehab.anm.incremental` moves on from a step where they met): otherwise
+    :func:`reset` first."""
+    kind, vn, nb4, ints, pend, reg = ws
+    energy = ints[ENERGY]
+    inc = ints[INFLIGHT]
+    ru = ints[REFRACTORY]
+    n_slots = pend.shape[0]
+    _clear(ints, reg)
+    for q in range(n_slots):
+        pend[q] = ZERO
+    if t == 0:
+        return -(10**9)
+    n_planes = rec.shape[1] - 1
+    charged = ZERO
+    for b in range(n_planes):
+        x = rec[t - 1, 1 + b]
+        charged |= x
+        while x:
+            s = trailing_zeros(x)
+            x &= x - ONE
+            energy[s] |= 1 << b
+    for u in range(max(0, t - refractory_site), t):
+        x = rec[u, ACCEPTED]
+        while x:
+            s = trailing_zeros(x)
+            x &= x - ONE
+            ru[s] = u + refractory_site
+    for u in range(max(0, t - (n_slots - 1)), t):
+        x = rec[u, ACCEPTED]
+        while x:
+            s = trailing_zeros(x)
+            x &= x - ONE
+            later = u + delays[kind[s] - 1]
+            if later >= t:
+                pend[later % n_slots] |= vn[s]
+    incm = ZERO
+    x = rec[t - 1, ACCEPTED]
+    while x:
+        s = trailing_zeros(x)
+        x &= x - ONE
+        en = energies[kind[s] - 1]
+        for q in range(4):
+            nb = nb4[s, q]
+            if nb >= 0:
+                inc[nb] += en
+                incm |= _bit(nb)
+    reg[CHARGED] = charged
+    reg[ARRIVING] = incm
+    for u in range(t - 1, max(0, t - refractory_neuron) - 1, -1):
+        if out[u]:
+            return u
+    return -(10**9)
+
+
+# ----------------------------------------------------------------------------- stepping
+@njit(cache=True, nogil=True, inline="always")
 def advance(
     t,
     last_fire,
-    ro,
-    n_enz,
     ws,
     input_lines,
     delta_in,
@@ -227,8 +321,10 @@ def advance(
     w_dyn,
     counts,
 ):
-    """Run one neuron from its state before step ``t`` (docs/model.md §2, one step after
-    the other), writing its firings into ``out``.
+    """Run one neuron from its state before step ``t`` (docs/model.md §2, one step after the
+    other), writing its firings into ``out``. The whole step is written out here, in one
+    loop: numba makes a call inside the loop (with the arrays it passes) cost more than a
+    quiet step.
 
     - *Free* (``parent`` of shape (0, 0)): to the end of the window, or until nothing can
       happen any more; quiet stretches are jumped over. With a record ``rec`` (T, 1 + B),
@@ -243,13 +339,12 @@ def advance(
       (energies, refractory sites, pending and in-flight activations, the neuron's own
       refractory period), or −1 if the window ends first.
     """
-    ints, nb4, vn, pend, reg = ws
-    kind = ints[0]
-    energy = ints[1]
-    inc = ints[2]
-    ru = ints[3]
-    enz_site = ints[4]
-    enz_line = ints[5]
+    kind, vn, nb4, ints, pend, reg = ws
+    energy = ints[ENERGY]
+    inc = ints[INFLIGHT]
+    ru = ints[REFRACTORY]
+    ro = reg[READOUT]
+    n_enz = int(reg[N_ENZ])
     n_steps = out.shape[0]
     n_points = input_lines.shape[0]
     n_slots = pend.shape[0]
@@ -259,8 +354,8 @@ def advance(
     dmax = n_slots - 1
     slot = t % n_slots
     point = (t + delta_in - 1) // delta_in  # the next input point to present
-    charged = reg[0]
-    incm = reg[1]
+    charged = reg[CHARGED]
+    incm = reg[ARRIVING]
     while t < n_steps:
         # 1. decay, then the energy sent through MAPs at t − 1 arrives
         x = charged
@@ -287,7 +382,7 @@ def advance(
         gathered = pend[slot]
         pend[slot] = ZERO
         if point < n_points and t == point * delta_in:
-            gathered |= input_word(point, input_lines, enz_site, enz_line, n_enz)
+            gathered |= input_word(point, input_lines, ints, n_enz)
             point += 1
         x = charged
         while x:
@@ -343,8 +438,8 @@ def advance(
                 and counts[2] >= refractory_neuron
                 and same_energy(charged, energy, parent, t)
             ):
-                reg[0] = charged
-                reg[1] = incm
+                reg[CHARGED] = charged
+                reg[ARRIVING] = incm
                 return t
         else:
             if fire:
@@ -353,10 +448,7 @@ def advance(
                 # nothing holds energy, is pending or in flight: the next thing that can
                 # happen is the next input point that activates a readin enzyme, and the
                 # steps in between do nothing, so go straight there (or stop)
-                while (
-                    point < n_points
-                    and input_word(point, input_lines, enz_site, enz_line, n_enz) == ZERO
-                ):
+                while point < n_points and input_word(point, input_lines, ints, n_enz) == ZERO:
                     point += 1
                 if point >= n_points:
                     break
@@ -368,12 +460,12 @@ def advance(
         slot += 1
         if slot == n_slots:
             slot = 0
-    reg[0] = charged
-    reg[1] = incm
+    reg[CHARGED] = charged
+    reg[ARRIVING] = incm
     return -1
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _no_pending(pend):
     for q in range(pend.shape[0]):
         if pend[q] != ZERO:
@@ -381,66 +473,7 @@ def _no_pending(pend):
     return True
 
 
-@njit(cache=True, nogil=True)
-def restore(t, ws, rec, out, delays, energies, refractory_site, refractory_neuron):
-    """Put the neuron of ``ws`` (its tables set up) into the state before step ``t`` that
-    the record ``rec`` and the firings ``out`` describe; return its last firing step (as far
-    as it still matters). Energies come from the record after step t − 1; refractory sites,
-    pending same-type activations and energy in flight from the accepted sites of the
-    steps before (through this neuron's tables, which must agree with the recorded neuron's
-    on those sites)."""
-    reset(ws)
-    ints, nb4, vn, pend, reg = ws
-    kind = ints[0]
-    energy = ints[1]
-    inc = ints[2]
-    ru = ints[3]
-    n_slots = pend.shape[0]
-    last_fire = -(10**9)
-    if t == 0:
-        return last_fire
-    n_planes = rec.shape[1] - 1
-    charged = ZERO
-    for b in range(n_planes):
-        x = rec[t - 1, 1 + b]
-        charged |= x
-        while x:
-            s = trailing_zeros(x)
-            x &= x - ONE
-            energy[s] |= 1 << b
-    for u in range(max(0, t - refractory_site), t):
-        x = rec[u, ACCEPTED]
-        while x:
-            s = trailing_zeros(x)
-            x &= x - ONE
-            ru[s] = u + refractory_site
-    for u in range(max(0, t - (n_slots - 1)), t):
-        x = rec[u, ACCEPTED]
-        while x:
-            s = trailing_zeros(x)
-            x &= x - ONE
-            later = u + delays[kind[s] - 1]
-            if later >= t:
-                pend[later % n_slots] |= vn[s]
-    incm = ZERO
-    x = rec[t - 1, ACCEPTED]
-    while x:
-        s = trailing_zeros(x)
-        x &= x - ONE
-        en = energies[kind[s] - 1]
-        for q in range(4):
-            nb = nb4[s, q]
-            if nb >= 0:
-                inc[nb] += en
-                incm |= _bit(nb)
-    reg[0] = charged
-    reg[1] = incm
-    for u in range(t - 1, max(0, t - refractory_neuron) - 1, -1):
-        if out[u]:
-            return u
-    return last_fire
-
-
+# ----------------------------------------------------------------------------- from rest
 @njit(cache=True, nogil=True)
 def simulate_neuron(
     ctype,
@@ -461,21 +494,14 @@ def simulate_neuron(
 ):
     """Simulate one neuron from rest over ``len(out)`` steps into ``out`` (cleared here),
     recording its states into ``rec`` (T, 1 + B) unless it has shape (0, 0)."""
-    ints, nb4, vn, _, _ = ws
     reset(ws)
     out[:] = 0
     if rec.shape[0] > 0:
         rec[:, :] = ZERO
-    ro, n_enz = setup_neuron(
-        ctype, map_h, map_v, readin, readout, ints[0], vn, nb4, ints[4], ints[5]
-    )
-    none = np.zeros((0, 0), np.uint64)
-    counts = np.zeros(3, np.int64)
+    setup_neuron(ctype, map_h, map_v, readin, readout, ws)
     advance(
         0,
         -(10**9),
-        ro,
-        n_enz,
         ws,
         input_lines,
         delta_in,
@@ -486,10 +512,10 @@ def simulate_neuron(
         refractory_neuron,
         out,
         rec,
-        none,
+        np.zeros((0, 0), np.uint64),
         out,
         ZERO,
-        counts,
+        np.zeros(3, np.int64),
     )
 
 
@@ -537,49 +563,4 @@ def simulate_population_bits(
                     ws,
                 )
                 count += 1
-    return count
-
-
-@njit(cache=True, nogil=True)
-def record_neurons(
-    ctype,
-    map_h,
-    map_v,
-    readin,
-    readout,
-    which,
-    input_lines,
-    delta_in,
-    delays,
-    energies,
-    thresholds,
-    refractory_site,
-    refractory_neuron,
-    raster,
-    rec,
-):
-    """Simulate one subnet's neurons ``n`` with ``which[n]`` (genome arrays (M, G, G)) into
-    ``raster[n]`` and record their states into ``rec[n]`` (M, T, 1 + B)."""
-    ws = workspace(ctype.shape[1] * ctype.shape[2], delays)
-    count = 0
-    for n in range(which.shape[0]):
-        if which[n]:
-            simulate_neuron(
-                ctype[n],
-                map_h[n],
-                map_v[n],
-                readin[n],
-                readout[n],
-                input_lines,
-                delta_in,
-                delays,
-                energies,
-                thresholds,
-                refractory_site,
-                refractory_neuron,
-                raster[n],
-                rec[n],
-                ws,
-            )
-            count += 1
     return count

@@ -29,7 +29,7 @@ import numpy as np
 from anmrehab.anm.checkpoint import load_checkpoint, save_checkpoint
 from anmrehab.anm.encoding import Decoder, encode_input
 from anmrehab.anm.genome import random_genome
-from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_population
+from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_offspring
 from anmrehab.anm.params import ANMParams
 from anmrehab.anm.simulation import Automaton
 from anmrehab.anm.state import CYTOSKELETAL, LEVELS, REFERENCE, ANMState, level_of
@@ -103,7 +103,7 @@ class ANM:
         self.task = task
         self._decoder = self._make_decoder(task)
         self._simulate(np.ones((p.n_subnets, m), np.bool_))
-        self._auto.follow(self.state.elite, lines)
+        self._auto.follow(self.state.elite, lines, self.state.elite_raster)
 
     # ------------------------------------------------------------------ task handling
     def _check_task(self, task: Task) -> None:
@@ -152,7 +152,7 @@ class ANM:
             st.elite_raster = np.zeros((m, t_steps), np.uint8)
             self._simulate(np.ones((s, m), np.bool_))
             self._simulate_elite()
-        self._auto.follow(st.elite, st.input_lines)
+        self._auto.follow(st.elite, st.input_lines, st.elite_raster)
         if math.isfinite(st.elite_fitness) or st.cycle > 0:
             st.elite_fitness = self._fitness(st.elite_raster, st.mask)
         if record:
@@ -253,13 +253,14 @@ class ANM:
             st.elite_raster = st.raster[b].copy()
             st.elite_fitness = float(fits[b])
             self._elite_out = self._outs[b].copy()
-            self._auto.follow(st.elite, st.input_lines)
+            self._auto.follow(st.elite, st.input_lines, st.elite_raster)
         # II. copy the elite (and its spike trains) into every subnet
         st.genome[:] = st.elite
         st.raster[:] = st.elite_raster[None]
         # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4
         if self._touched.shape != (n_sub, m):
             self._touched = np.zeros((n_sub, m), np.bool_)
+            self._changed = np.zeros((n_sub, m, 4), np.uint64)
             self._classes = [  # copy 0 is not mutated
                 np.array([-1] + [(j + c) % N_CLASSES for j in range(1, n_sub)], np.int64)
                 for c in range(N_CLASSES)
@@ -269,7 +270,7 @@ class ANM:
         touched = self._touched
         touched[:] = False
         g = st.genome
-        mutate_population(
+        mutate_offspring(
             g.ctype,
             g.map_h,
             g.map_v,
@@ -280,12 +281,15 @@ class ANM:
             p.p_neuron_mutation,
             p.n_lines,
             touched,
+            self._changed,
         )
         if not self.use_cache:  # re-simulate everyone: slower, and the same result
             touched[:] = True
             self._simulate(touched)
         else:
-            self._auto.offspring(st.genome, touched, st.elite, st.input_lines, st.raster)
+            self._auto.offspring(
+                st.genome, touched, self._changed, st.elite, st.input_lines, st.raster
+            )
 
     def _reference_cycle(self) -> None:
         st, p = self.state, self.params

@@ -42,24 +42,56 @@ from numba.cpython.unsafe.numbers import trailing_zeros
 
 from anmrehab.anm.cytoskeleton_bits import (
     ACCEPTED,
+    ENZ_LINE,
+    ENZ_SITE,
+    N_ENZ,
     ONE,
+    READOUT,
     ZERO,
     advance,
-    record_neurons,
+    enzymes,
+    reset,
     restore,
-    setup_neuron,
+    simulate_neuron,
+    site_entry,
+    site_tables,
     workspace,
 )
 
-__all__ = ["BLOCK", "next_matter", "record_elite", "resimulate_offspring", "summarise"]
+__all__ = [
+    "BLOCK",
+    "changed_sites",
+    "next_matter",
+    "record_elite",
+    "resimulate_offspring",
+    "tables_for",
+]
 
 #: Steps per block of a record's summary (the OR of a block's words, to skip quiet blocks).
 BLOCK = 16
+#: The rows of a mutation's report (:func:`anmrehab.anm.mutation.mutate_offspring`) and of
+#: :func:`changed_sites`: the words of the sites whose type, MAP edges, readout enzyme or
+#: readin enzyme changed.
+C_TYPE, C_MAP, C_READOUT, C_READIN = range(4)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _bit(s):
     return ONE << np.uint64(s)
+
+
+# ----------------------------------------------------------------------------- the elite
+def tables_for(m: int, ns: int):
+    """Room for the static tables of ``m`` recorded neurons of ``ns`` sites (the elite's):
+    their types, same-type neighbours, MAP receivers, readin enzymes, readout words and
+    enzyme counts (:func:`anmrehab.anm.cytoskeleton_bits.setup_neuron`)."""
+    return (
+        np.zeros((m, ns), np.int8),
+        np.zeros((m, ns), np.uint64),
+        np.zeros((m, ns, 4), np.int8),
+        np.zeros((m, 2, ns), np.int64),
+        np.zeros((m, 2), np.uint64),
+    )
 
 
 @njit(cache=True, nogil=True)
@@ -67,275 +99,10 @@ def summarise(rec, summary):
     """``summary[b]`` = (OR of the accepted sites, OR of the sites holding energy) over the
     steps of block b (:data:`BLOCK` steps each) of the record ``rec`` (T, 1 + B)."""
     summary[:, :] = ZERO
-    n_planes = rec.shape[1] - 1
     for t in range(rec.shape[0]):
         b = t // BLOCK
         summary[b, 0] |= rec[t, ACCEPTED]
-        held = ZERO
-        for p in range(n_planes):
-            held |= rec[t, 1 + p]
-        summary[b, 1] |= held
-
-
-@njit(cache=True, nogil=True)
-def changed_sites(
-    p_ctype, p_map_h, p_map_v, p_readin, p_readout, ctype, map_h, map_v, readin, readout
-):
-    """The words ``(types, map_ends, readouts, readins)`` of the sites where two neurons'
-    genomes differ: the type, an end of a MAP edge, the readout enzyme, the readin enzyme."""
-    g = ctype.shape[0]
-    c_type = ZERO
-    c_map = ZERO
-    c_ro = ZERO
-    c_ri = ZERO
-    for r in range(g):
-        for c in range(g):
-            s = r * g + c
-            if ctype[r, c] != p_ctype[r, c]:
-                c_type |= _bit(s)
-            if readout[r, c] != p_readout[r, c]:
-                c_ro |= _bit(s)
-            if readin[r, c] != p_readin[r, c]:
-                c_ri |= _bit(s)
-            if map_h[r, c] != p_map_h[r, c]:
-                c_map |= _bit(s) | _bit(r * g + (c + 1) % g)
-            if map_v[r, c] != p_map_v[r, c]:
-                c_map |= _bit(s) | _bit(((r + 1) % g) * g + c)
-    return c_type, c_map, c_ro, c_ri
-
-
-@njit(cache=True, nogil=True)
-def neighbourhood(word, g):
-    """The sites of ``word`` and their four neighbours (wrapping around)."""
-    out = ZERO
-    x = word
-    while x:
-        s = trailing_zeros(x)
-        x &= x - ONE
-        r = s // g
-        c = s - r * g
-        out |= _bit(s)
-        out |= _bit(((r - 1) % g) * g + c) | _bit(((r + 1) % g) * g + c)
-        out |= _bit(r * g + (c - 1) % g) | _bit(r * g + (c + 1) % g)
-    return out
-
-
-@njit(cache=True, nogil=True)
-def _held(rec, t, n_planes):
-    """The sites holding energy after step ``t`` of a record."""
-    held = ZERO
-    for p in range(n_planes):
-        held |= rec[t, 1 + p]
-    return held
-
-
-@njit(cache=True, nogil=True)
-def next_matter(u, rec, summary, w_all, c_type, lines, n_lines, input_lines, delta_in):
-    """The first step ≥ ``u`` at which the change can matter (see the module docstring),
-    or ``len(rec)`` if none: the parent accepts a site of ``w_all``, a site of ``c_type``
-    holds energy from the step before, or an input point presents one of ``lines[:n_lines]``.
-    """
-    n_steps = rec.shape[0]
-    n_planes = rec.shape[1] - 1
-    best = n_steps
-    if n_lines > 0:  # the next input point on a watched line
-        k = (u + delta_in - 1) // delta_in
-        while k < input_lines.shape[0] and k * delta_in < n_steps:
-            hit = False
-            for j in range(n_lines):
-                ln = lines[j]
-                if ln == input_lines[k, 0] or ln == input_lines[k, 1] or ln == input_lines[k, 2]:
-                    hit = True
-            if hit:
-                best = k * delta_in
-                break
-            k += 1
-    t = u
-    while t < best:
-        if t % BLOCK == 0 and (summary[t // BLOCK, 0] & w_all) == ZERO:
-            # a whole block without a watched acceptance; it can be skipped if no
-            # changed-type site holds energy in it or at the step before it
-            held = summary[t // BLOCK, 1]
-            if t > 0:
-                held |= _held(rec, t - 1, n_planes)
-            if (held & c_type) == ZERO:
-                t += BLOCK
-                continue
-        if rec[t, ACCEPTED] & w_all:
-            return t
-        if t > 0 and c_type != ZERO and _held(rec, t - 1, n_planes) & c_type:
-            return t
-        t += 1
-    return best
-
-
-@njit(cache=True, nogil=True)
-def _watched_lines(c, p_ctype, p_readin, ctype, readin, lines):
-    """The input lines of the readin enzymes at the sites of ``c``, in either genome."""
-    g = ctype.shape[0]
-    n = 0
-    x = c
-    while x:
-        s = trailing_zeros(x)
-        x &= x - ONE
-        r = s // g
-        cc = s - r * g
-        if p_ctype[r, cc] != 0 and p_readin[r, cc] >= 0:
-            lines[n] = p_readin[r, cc]
-            n += 1
-        if ctype[r, cc] != 0 and readin[r, cc] >= 0:
-            lines[n] = readin[r, cc]
-            n += 1
-    return n
-
-
-@njit(cache=True, nogil=True)
-def resimulate_neuron(
-    p_ctype,
-    p_map_h,
-    p_map_v,
-    p_readin,
-    p_readout,
-    p_rec,
-    p_summary,
-    p_out,
-    ctype,
-    map_h,
-    map_v,
-    readin,
-    readout,
-    input_lines,
-    delta_in,
-    delays,
-    energies,
-    thresholds,
-    refractory_site,
-    refractory_neuron,
-    out,
-    ws,
-    lines,
-    counts,
-):
-    """The spike train of a mutated copy of a parent neuron into ``out``, from the parent's
-    record ``p_rec``, its summary and its spike train ``p_out``; returns the steps simulated."""
-    out[:] = p_out
-    c_type, c_map, c_ro, c_ri = changed_sites(
-        p_ctype, p_map_h, p_map_v, p_readin, p_readout, ctype, map_h, map_v, readin, readout
-    )
-    if (c_type | c_map | c_ro | c_ri) == ZERO:
-        return 0
-    g = ctype.shape[0]
-    w_dyn = neighbourhood(c_type, g) | c_map
-    w_all = w_dyn | c_ro
-    n_lines = _watched_lines(c_type | c_ri, p_ctype, p_readin, ctype, readin, lines)
-    n_steps = out.shape[0]
-    t = next_matter(0, p_rec, p_summary, w_all, c_type, lines, n_lines, input_lines, delta_in)
-    if t >= n_steps:
-        return 0
-    ints, nb4, vn, _, _ = ws
-    ro, n_enz = setup_neuron(
-        ctype, map_h, map_v, readin, readout, ints[0], vn, nb4, ints[4], ints[5]
-    )
-    simulated = 0
-    far = 1 << 30
-    while t < n_steps:
-        last_fire = restore(t, ws, p_rec, out, delays, energies, refractory_site, refractory_neuron)
-        counts[0] = far
-        counts[1] = far
-        counts[2] = far
-        met = advance(
-            t,
-            last_fire,
-            ro,
-            n_enz,
-            ws,
-            input_lines,
-            delta_in,
-            delays,
-            energies,
-            thresholds,
-            refractory_site,
-            refractory_neuron,
-            out,
-            np.zeros((0, 0), np.uint64),
-            p_rec,
-            p_out,
-            w_dyn,
-            counts,
-        )
-        if met < 0:
-            return simulated + n_steps - t
-        simulated += met + 1 - t
-        t = next_matter(
-            met + 1, p_rec, p_summary, w_all, c_type, lines, n_lines, input_lines, delta_in
-        )
-    return simulated
-
-
-@njit(cache=True, nogil=True)
-def resimulate_offspring(
-    ctype,
-    map_h,
-    map_v,
-    readin,
-    readout,
-    which,
-    e_ctype,
-    e_map_h,
-    e_map_v,
-    e_readin,
-    e_readout,
-    e_rec,
-    e_summary,
-    e_raster,
-    input_lines,
-    delta_in,
-    delays,
-    energies,
-    thresholds,
-    refractory_site,
-    refractory_neuron,
-    raster,
-):
-    """Every neuron ``(s, n)`` with ``which[s, n]``, a mutated copy of the elite's neuron n
-    (genome arrays ``e_*`` (M, G, G), record ``e_rec`` (M, T, 1 + B), summary ``e_summary``
-    and spike trains ``e_raster`` (M, T)), into ``raster[s, n]``; the same trains as
-    simulating each from rest. Returns the steps simulated."""
-    n_sub, n_neu = which.shape
-    ws = workspace(ctype.shape[2] * ctype.shape[3], delays)
-    lines = np.empty(2 * ctype.shape[2] * ctype.shape[3], np.int64)
-    counts = np.zeros(3, np.int64)
-    total = 0
-    for s in range(n_sub):
-        for n in range(n_neu):
-            if which[s, n]:
-                total += resimulate_neuron(
-                    e_ctype[n],
-                    e_map_h[n],
-                    e_map_v[n],
-                    e_readin[n],
-                    e_readout[n],
-                    e_rec[n],
-                    e_summary[n],
-                    e_raster[n],
-                    ctype[s, n],
-                    map_h[s, n],
-                    map_v[s, n],
-                    readin[s, n],
-                    readout[s, n],
-                    input_lines,
-                    delta_in,
-                    delays,
-                    energies,
-                    thresholds,
-                    refractory_site,
-                    refractory_neuron,
-                    raster[s, n],
-                    ws,
-                    lines,
-                    counts,
-                )
-    return total
+        summary[b, 1] |= _held(rec, t)
 
 
 @njit(cache=True, nogil=True)
@@ -356,28 +123,427 @@ def record_elite(
     raster,
     rec,
     summary,
+    tables,
 ):
-    """Simulate and record the elite's neurons ``n`` with ``which[n]`` (genome arrays
-    (M, G, G)): their trains into ``raster[n]``, their states into ``rec[n]`` and
-    ``summary[n]``."""
-    count = record_neurons(
-        ctype,
-        map_h,
-        map_v,
-        readin,
-        readout,
-        which,
-        input_lines,
-        delta_in,
-        delays,
-        energies,
-        thresholds,
-        refractory_site,
-        refractory_neuron,
-        raster,
-        rec,
-    )
+    """Simulate the elite's neurons ``n`` with ``which[n]`` (genome arrays (M, G, G)) from
+    rest: their trains into ``raster[n]``, their states after every step into ``rec[n]``
+    (T, 1 + B) and ``summary[n]``, their static tables into ``tables`` (:func:`tables_for`)."""
+    ws = workspace(ctype.shape[1] * ctype.shape[2], delays)
+    kind, vn, nb4, ints, _, reg = ws
+    t_kind, t_vn, t_nb4, t_enz, t_reg = tables
+    count = 0
     for n in range(which.shape[0]):
-        if which[n]:
-            summarise(rec[n], summary[n])
+        if not which[n]:
+            continue
+        simulate_neuron(
+            ctype[n],
+            map_h[n],
+            map_v[n],
+            readin[n],
+            readout[n],
+            input_lines,
+            delta_in,
+            delays,
+            energies,
+            thresholds,
+            refractory_site,
+            refractory_neuron,
+            raster[n],
+            rec[n],
+            ws,
+        )
+        summarise(rec[n], summary[n])
+        t_kind[n] = kind
+        t_vn[n] = vn
+        t_nb4[n] = nb4
+        t_enz[n, 0] = ints[ENZ_SITE]
+        t_enz[n, 1] = ints[ENZ_LINE]
+        t_reg[n, 0] = reg[READOUT]
+        t_reg[n, 1] = reg[N_ENZ]
+        count += 1
     return count
+
+
+# ----------------------------------------------------------------------------- a change
+@njit(cache=True, nogil=True)
+def changed_sites(
+    p_ctype, p_map_h, p_map_v, p_readin, p_readout, ctype, map_h, map_v, readin, readout, out
+):
+    """The words (``out[C_TYPE]``, ``out[C_MAP]``, ``out[C_READOUT]``, ``out[C_READIN]``) of
+    the sites where two neurons' genomes differ: the type, an end of a MAP edge, the readout
+    enzyme, the readin enzyme. (The mutation kernel reports the same as it mutates.)"""
+    g = ctype.shape[0]
+    out[:] = ZERO
+    for r in range(g):
+        for c in range(g):
+            s = r * g + c
+            if ctype[r, c] != p_ctype[r, c]:
+                out[C_TYPE] |= _bit(s)
+            if readout[r, c] != p_readout[r, c]:
+                out[C_READOUT] |= _bit(s)
+            if readin[r, c] != p_readin[r, c]:
+                out[C_READIN] |= _bit(s)
+            if map_h[r, c] != p_map_h[r, c]:
+                out[C_MAP] |= _bit(s) | _bit(r * g + (c + 1) % g)
+            if map_v[r, c] != p_map_v[r, c]:
+                out[C_MAP] |= _bit(s) | _bit(((r + 1) % g) * g + c)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def neighbourhood(word, g):
+    """The sites of ``word`` and their four neighbours (wrapping around)."""
+    out = ZERO
+    x = word
+    while x:
+        s = trailing_zeros(x)
+        x &= x - ONE
+        r = s // g
+        c = s - r * g
+        out |= _bit(s)
+        out |= _bit(((r - 1) % g) * g + c) | _bit(((r + 1) % g) * g + c)
+        out |= _bit(r * g + (c - 1) % g) | _bit(r * g + (c + 1) % g)
+    return out
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _held(rec, t):
+    """The sites holding energy after step ``t`` of a record."""
+    held = ZERO
+    for p in range(1, rec.shape[1]):
+        held |= rec[t, p]
+    return held
+
+
+@njit(cache=True, nogil=True, inline="always")
+def next_matter(u, rec, summary, w_all, w_feed, c_type, lines, n_lines, input_lines, delta_in):
+    """The first step ≥ ``u`` at which the change can matter (see the module docstring), or
+    ``len(rec)`` if none: the parent accepts a site of ``w_all``; a site of ``c_type`` holds
+    energy from the step before or receives some (a site of ``w_feed`` was accepted the step
+    before); or an input point presents one of ``lines[:n_lines]``."""
+    n_steps = rec.shape[0]
+    best = n_steps
+    if n_lines > 0:  # the next input point on a watched line
+        k = (u + delta_in - 1) // delta_in
+        while k < input_lines.shape[0] and k * delta_in < n_steps:
+            hit = False
+            for j in range(n_lines):
+                ln = lines[j]
+                if ln == input_lines[k, 0] or ln == input_lines[k, 1] or ln == input_lines[k, 2]:
+                    hit = True
+            if hit:
+                best = k * delta_in
+                break
+            k += 1
+    w_acc = w_all | w_feed
+    t = u
+    while t < best:
+        if t % BLOCK == 0 and (summary[t // BLOCK, 0] & w_acc) == ZERO:
+            # a whole block without a watched acceptance; it can be skipped if no
+            # changed-type site holds energy in it, and none receives some at its first step
+            if (summary[t // BLOCK, 1] & c_type) == ZERO and not (
+                t > 0 and _reaches(rec, t, c_type, w_feed)
+            ):
+                t += BLOCK
+                continue
+        if rec[t, ACCEPTED] & w_all:
+            return t
+        if t > 0 and _reaches(rec, t, c_type, w_feed):
+            return t
+        t += 1
+    return best
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _reaches(rec, t, c_type, w_feed):
+    """Whether a changed-type site holds energy at the gathering of step ``t`` ≥ 1: it held
+    some after step t − 1, or a site feeding it through a MAP was accepted at t − 1."""
+    if c_type == ZERO:
+        return False
+    return (_held(rec, t - 1) & c_type) != ZERO or (rec[t - 1, ACCEPTED] & w_feed) != ZERO
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _feeders(tables, n, c_type, g):
+    """The sites whose MAPs pass energy to a site of ``c_type`` (in the parent's tables;
+    they are among the sites next to it)."""
+    t_nb4 = tables[2]
+    feed = ZERO
+    x = neighbourhood(c_type, g)
+    while x:
+        s = trailing_zeros(x)
+        x &= x - ONE
+        for q in range(4):
+            nb = t_nb4[n, s, q]
+            if nb >= 0 and (c_type >> np.uint64(nb)) & ONE:
+                feed |= _bit(s)
+    return feed
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _enzyme_lines(c, p_ctype, p_readin, ctype, readin, lines):
+    """The input lines of the readin enzymes that differ between the two genomes at the
+    sites of ``c`` (an enzyme sits on a non-empty site): both the parent's and the copy's."""
+    g = ctype.shape[0]
+    n = 0
+    x = c
+    while x:
+        s = trailing_zeros(x)
+        x &= x - ONE
+        r = s // g
+        cc = s - r * g
+        before = p_readin[r, cc] if p_ctype[r, cc] != 0 else -1
+        after = readin[r, cc] if ctype[r, cc] != 0 else -1
+        if before == after:
+            continue
+        if before >= 0:
+            lines[n] = before
+            n += 1
+        if after >= 0:
+            lines[n] = after
+            n += 1
+    return n
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _processing_changed(tables, n, change, ctype, map_h, map_v):
+    """The sites whose processing reads something changed: a changed type, or a changed
+    same-type neighbourhood or MAP receiver (compared with the parent's tables)."""
+    _, t_vn, t_nb4, _, _ = tables
+    g = ctype.shape[0]
+    c_type = change[C_TYPE]
+    w = c_type
+    x = (neighbourhood(c_type, g) | change[C_MAP]) & ~c_type
+    while x:
+        s = trailing_zeros(x)
+        x &= x - ONE
+        m, right, left, down, up = site_entry(ctype, map_h, map_v, s // g, s % g)
+        if (
+            m != t_vn[n, s]
+            or right != t_nb4[n, s, 0]
+            or left != t_nb4[n, s, 1]
+            or down != t_nb4[n, s, 2]
+            or up != t_nb4[n, s, 3]
+        ):
+            w |= _bit(s)
+    return w
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _copy_tables(tables, n, w_proc, change, ctype, map_h, map_v, readin, ws):
+    """The mutated neuron's tables in ``ws``: its parent's (``tables[·][n]``), with the
+    entries of the sites ``w_proc`` computed again, the readout word and (if a readin enzyme
+    or a type changed) the enzymes."""
+    kind, vn, nb4, ints, _, reg = ws
+    t_kind, t_vn, t_nb4, t_enz, t_reg = tables
+    ns = kind.shape[0]
+    for s in range(ns):
+        kind[s] = t_kind[n, s]
+        vn[s] = t_vn[n, s]
+        for q in range(4):
+            nb4[s, q] = t_nb4[n, s, q]
+    g = ctype.shape[0]
+    x = w_proc
+    while x:
+        s = trailing_zeros(x)
+        x &= x - ONE
+        site_tables(ctype, map_h, map_v, kind, vn, nb4, s // g, s % g)
+    reg[READOUT] = t_reg[n, 0] ^ change[C_READOUT]
+    if (change[C_READIN] | change[C_TYPE]) != ZERO:
+        reg[N_ENZ] = np.uint64(enzymes(ctype, readin, ints))
+    else:
+        n_enz = int(t_reg[n, 1])
+        for e in range(n_enz):
+            ints[ENZ_SITE, e] = t_enz[n, 0, e]
+            ints[ENZ_LINE, e] = t_enz[n, 1, e]
+        reg[N_ENZ] = t_reg[n, 1]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def refire(rec, summary, ro, refractory_neuron, out):
+    """The firings of a neuron that accepts the recorded sites step for step, with the
+    readout word ``ro``: a step fires if it accepts a readout site and the neuron last fired
+    more than ``refractory_neuron`` steps before (quiet blocks skipped; ``out`` holds the
+    parent's train, which has no firing there either)."""
+    n_steps = out.shape[0]
+    last_fire = -(10**9)
+    t = 0
+    while t < n_steps:
+        if t % BLOCK == 0 and (summary[t // BLOCK, 0] & ro) == ZERO:
+            for u in range(t, min(t + BLOCK, n_steps)):
+                out[u] = 0
+            t += BLOCK
+            continue
+        if (rec[t, ACCEPTED] & ro) != ZERO and t - last_fire > refractory_neuron:
+            out[t] = 1
+            last_fire = t
+        else:
+            out[t] = 0
+        t += 1
+
+
+# ----------------------------------------------------------------------------- re-simulation
+@njit(cache=True, nogil=True, inline="always")
+def resimulate_neuron(
+    p_ctype,
+    p_readin,
+    p_rec,
+    p_summary,
+    p_out,
+    tables,
+    n,
+    change,
+    ctype,
+    map_h,
+    map_v,
+    readin,
+    readout,
+    input_lines,
+    delta_in,
+    delays,
+    energies,
+    thresholds,
+    refractory_site,
+    refractory_neuron,
+    out,
+    ready,
+    ws,
+    lines,
+    counts,
+):
+    """The spike train of a mutated copy of the elite's neuron ``n`` into ``out`` (which
+    holds the parent's train already if ``ready``), from that neuron's record ``p_rec``,
+    summary ``p_summary``, train ``p_out`` and tables; ``change`` holds the words of the
+    changed sites. Returns the steps simulated."""
+    if not ready:
+        for t in range(out.shape[0]):
+            out[t] = p_out[t]
+    c_type = change[C_TYPE]
+    c_ro = change[C_READOUT]
+    if (c_type | change[C_MAP] | c_ro | change[C_READIN]) == ZERO:
+        return 0
+    w_dyn = _processing_changed(tables, n, change, ctype, map_h, map_v)
+    n_lines = _enzyme_lines(c_type | change[C_READIN], p_ctype, p_readin, ctype, readin, lines)
+    if w_dyn == ZERO and n_lines == 0:
+        # the same dynamics step for step: only which accepted sites fire can differ
+        if c_ro != ZERO:
+            refire(p_rec, p_summary, tables[4][n, 0] ^ c_ro, refractory_neuron, out)
+        return 0
+    w_all = w_dyn | c_ro
+    w_feed = _feeders(tables, n, c_type, ctype.shape[0]) if c_type != ZERO else ZERO
+    n_steps = out.shape[0]
+    t = next_matter(
+        0, p_rec, p_summary, w_all, w_feed, c_type, lines, n_lines, input_lines, delta_in
+    )
+    if t >= n_steps:
+        return 0
+    reset(ws)
+    _copy_tables(tables, n, w_dyn, change, ctype, map_h, map_v, readin, ws)
+    none = np.zeros((0, 0), np.uint64)
+    simulated = 0
+    far = 1 << 30
+    while t < n_steps:
+        last_fire = restore(t, ws, p_rec, out, delays, energies, refractory_site, refractory_neuron)
+        counts[:] = far  # before t the copy is in the parent's state
+        met = advance(
+            t,
+            last_fire,
+            ws,
+            input_lines,
+            delta_in,
+            delays,
+            energies,
+            thresholds,
+            refractory_site,
+            refractory_neuron,
+            out,
+            none,
+            p_rec,
+            p_out,
+            w_dyn,
+            counts,
+        )
+        if met < 0:
+            return simulated + n_steps - t
+        simulated += met + 1 - t
+        t = next_matter(
+            met + 1,
+            p_rec,
+            p_summary,
+            w_all,
+            w_feed,
+            c_type,
+            lines,
+            n_lines,
+            input_lines,
+            delta_in,
+        )
+    return simulated
+
+
+@njit(cache=True, nogil=True)
+def resimulate_offspring(
+    ctype,
+    map_h,
+    map_v,
+    readin,
+    readout,
+    which,
+    changed,
+    e_ctype,
+    e_readin,
+    e_rec,
+    e_summary,
+    e_raster,
+    tables,
+    input_lines,
+    delta_in,
+    delays,
+    energies,
+    thresholds,
+    refractory_site,
+    refractory_neuron,
+    raster,
+    ready,
+):
+    """Every neuron ``(s, n)`` with ``which[s, n]``, a mutated copy of the elite's neuron n
+    whose changed sites are ``changed[s, n]`` (the mutation's report), into
+    ``raster[s, n]`` (whose rows hold the elite's trains already if ``ready``): the same
+    trains as simulating each from rest. ``e_ctype``,
+    ``e_readin`` are the elite's genome arrays (M, G, G); ``e_rec``, ``e_summary``,
+    ``e_raster``, ``tables`` its record (:func:`record_elite`). Returns the steps simulated."""
+    n_sub, n_neu = which.shape
+    ws = workspace(ctype.shape[2] * ctype.shape[3], delays)
+    lines = np.empty(2 * ctype.shape[2] * ctype.shape[3], np.int64)
+    counts = np.zeros(3, np.int64)
+    total = 0
+    for s in range(n_sub):
+        for n in range(n_neu):
+            if which[s, n]:
+                total += resimulate_neuron(
+                    e_ctype[n],
+                    e_readin[n],
+                    e_rec[n],
+                    e_summary[n],
+                    e_raster[n],
+                    tables,
+                    n,
+                    changed[s, n],
+                    ctype[s, n],
+                    map_h[s, n],
+                    map_v[s, n],
+                    readin[s, n],
+                    readout[s, n],
+                    input_lines,
+                    delta_in,
+                    delays,
+                    energies,
+                    thresholds,
+                    refractory_site,
+                    refractory_neuron,
+                    raster[s, n],
+                    ready,
+                    ws,
+                    lines,
+                    counts,
+                )
+    return total

@@ -25,6 +25,7 @@ __all__ = [
     "apply_mask_flips",
     "mask_draws",
     "mutate_masks",
+    "mutate_offspring",
     "mutate_population",
 ]
 
@@ -39,8 +40,15 @@ def _pick(u, n):
     return n - 1 if i >= n else i
 
 
+#: What a mutation changed (:func:`_mutate_neuron`'s first result).
+NOTHING, MAP_H, MAP_V, TYPE, READIN, READOUT = -1, 0, 1, 2, 3, 4
+
+
 @njit(cache=True, nogil=True)
 def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_lines):
+    """Mutate one neuron in class ``cls``; return what changed, ``(what, site, site)``:
+    a MAP edge's site (``MAP_H``: to its right, ``MAP_V``: below it), a site's type, or a
+    readin or readout enzyme (the site it left and the site it reached; −1 for none)."""
     g = ctype.shape[0]
     ns = g * g
     if cls == 0:  # MAP: toggle one edge
@@ -48,8 +56,9 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
         r, c = s // g, s % g
         if u1 < 0.5:
             map_h[r, c] = not map_h[r, c]
-        else:
-            map_v[r, c] = not map_v[r, c]
+            return MAP_H, s, -1
+        map_v[r, c] = not map_v[r, c]
+        return MAP_V, s, -1
     elif cls == 1:  # component type: a different type; enzyme sites are never emptied
         s = _pick(u1, ns)
         r, c = s // g, s % g
@@ -61,6 +70,7 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
         if k >= cur:
             k += 1
         ctype[r, c] = k
+        return TYPE, s, -1
     elif cls == 2:  # readin: move or rebind one enzyme
         ct, ri = ctype.reshape(ns), readin.reshape(ns)  # flat views of the grid
         n_enz = 0
@@ -68,7 +78,7 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             if ri[s] >= 0:
                 n_enz += 1
         if n_enz == 0:
-            return
+            return NOTHING, -1, -1
         e = _pick(u1, n_enz)
         src = -1
         for s in range(ns):
@@ -83,14 +93,14 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
                 if ct[s] != 0 and ri[s] < 0:
                     n_c += 1
             if n_c == 0:
-                return
+                return NOTHING, -1, -1
             k = _pick(u3, n_c)
             for s in range(ns):
                 if ct[s] != 0 and ri[s] < 0:
                     if k == 0:
                         ri[s] = ri[src]
                         ri[src] = -1
-                        break
+                        return READIN, src, s
                     k -= 1
         elif n_lines > 1:  # rebind to another input line
             cur = ri[src]
@@ -98,6 +108,8 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             if nl >= cur:
                 nl += 1
             ri[src] = nl
+            return READIN, src, -1
+        return NOTHING, -1, -1
     else:  # readout: move one enzyme
         ct, ro = ctype.reshape(ns), readout.reshape(ns)  # flat views of the grid
         n_enz = 0
@@ -105,7 +117,7 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             if ro[s]:
                 n_enz += 1
         if n_enz == 0:
-            return
+            return NOTHING, -1, -1
         e = _pick(u1, n_enz)
         src = -1
         for s in range(ns):
@@ -119,26 +131,38 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             if ct[s] != 0 and not ro[s]:
                 n_c += 1
         if n_c == 0:
-            return
+            return NOTHING, -1, -1
         k = _pick(u2, n_c)
         for s in range(ns):
             if ct[s] != 0 and not ro[s]:
                 if k == 0:
                     ro[s] = True
                     ro[src] = False
-                    break
+                    return READOUT, src, s
                 k -= 1
+        return NOTHING, -1, -1
 
 
 @njit(cache=True, nogil=True)
-def mutate_population(
-    ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched
+def _site_word(s, g):
+    return np.uint64(1) << np.uint64(s) if 0 <= s < 64 and g * g <= 64 else np.uint64(0)
+
+
+@njit(cache=True, nogil=True)
+def mutate_offspring(
+    ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched, changed
 ):
     """Mutate subnet s in class ``classes[s]`` (−1: leave it alone); mark ``touched``.
 
     ``uniforms`` is (S, M, UNIFORMS_PER_NEURON); each neuron is mutated with ``p_neuron``.
+    ``changed`` (S, M, 4) uint64, unless it has no rows, receives for grids of at most 64
+    sites the words of the sites whose type, MAP edges (both ends), readout or readin enzyme
+    the mutation changed (:func:`anmrehab.anm.incremental.changed_sites` finds the same from
+    the two genomes; a test holds them equal).
     """
     n_sub, n_neu = touched.shape
+    report = changed.shape[0] > 0
+    g = ctype.shape[2]
     for s in range(n_sub):
         cls = classes[s]
         if cls < 0:
@@ -148,7 +172,7 @@ def mutate_population(
             if u[0] >= p_neuron:
                 continue
             touched[s, n] = True
-            _mutate_neuron(
+            what, a, b = _mutate_neuron(
                 ctype[s, n],
                 map_h[s, n],
                 map_v[s, n],
@@ -160,6 +184,40 @@ def mutate_population(
                 u[3],
                 n_lines,
             )
+            if not report:
+                continue
+            w = changed[s, n]
+            w[:] = 0
+            if what == MAP_H or what == MAP_V:
+                r, c = a // g, a % g
+                other = r * g + (c + 1) % g if what == MAP_H else ((r + 1) % g) * g + c
+                w[1] = _site_word(a, g) | _site_word(other, g)
+            elif what == TYPE:
+                w[0] = _site_word(a, g)
+            elif what == READOUT:
+                w[2] = _site_word(a, g) | _site_word(b, g)
+            elif what == READIN:
+                w[3] = _site_word(a, g) | _site_word(b, g)
+
+
+@njit(cache=True, nogil=True)
+def mutate_population(
+    ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched
+):
+    """:func:`mutate_offspring` without the report of the changed sites."""
+    mutate_offspring(
+        ctype,
+        map_h,
+        map_v,
+        readin,
+        readout,
+        classes,
+        uniforms,
+        p_neuron,
+        n_lines,
+        touched,
+        np.zeros((0, 0, 4), np.uint64),
+    )
 
 
 def mask_draws(h: int, m: int, p_flip: float, rng: np.random.Generator):

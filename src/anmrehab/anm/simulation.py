@@ -24,7 +24,7 @@ import numpy as np
 from anmrehab.anm.cytoskeleton import rule_args, simulate_population, simulate_population_parallel
 from anmrehab.anm.cytoskeleton_bits import energy_planes, fits, simulate_population_bits
 from anmrehab.anm.genome import Genome
-from anmrehab.anm.incremental import BLOCK, record_elite, resimulate_offspring
+from anmrehab.anm.incremental import BLOCK, record_elite, resimulate_offspring, tables_for
 from anmrehab.anm.params import ANMParams
 
 __all__ = ["Automaton"]
@@ -50,6 +50,8 @@ class Automaton:
         self.record: np.ndarray | None = None  # (M, T, 1 + B) uint64
         self.summary: np.ndarray | None = None  # (M, ceil(T / BLOCK), 2) uint64
         self.record_raster: np.ndarray | None = None  # (M, T) uint8: the elite's own trains
+        self.tables: tuple | None = None  # the elite's neurons' static tables
+        self._ready = False  # the record's trains are the spike cache's copy of the elite's
 
     # ------------------------------------------------------------------ from rest
     def simulate(self, genome: Genome, which: np.ndarray, lines: np.ndarray, raster: np.ndarray):
@@ -63,10 +65,12 @@ class Automaton:
         return kernel(*genome.arrays(), which, lines, *self.rules, raster)
 
     # ------------------------------------------------------------------ the elite's record
-    def follow(self, elite: Genome, lines: np.ndarray) -> int:
+    def follow(self, elite: Genome, lines: np.ndarray, elite_raster: np.ndarray) -> int:
         """Keep the record in step with ``elite`` (M, G, G) on input ``lines``: record the
         neurons whose genome differs from the recorded one (all of them for a new input or
-        the first time). Returns the number of neurons recorded."""
+        the first time). ``elite_raster`` is the spike cache's copy of the elite's trains
+        (the same as the record's, unless the elite was never evaluated). Returns the number
+        of neurons recorded."""
         if not self.incremental:
             return 0
         m, steps = elite.ctype.shape[0], self.params.window(lines.shape[0])
@@ -80,12 +84,14 @@ class Automaton:
             self.record = np.zeros((m, steps, 1 + self.n_planes), np.uint64)
             self.summary = np.zeros((m, -(-steps // BLOCK), 2), np.uint64)
             self.record_raster = np.zeros((m, steps), np.uint8)
+            self.tables = tables_for(m, self.params.grid**2)
             which = np.ones(m, np.bool_)
         else:
             which = np.zeros(m, np.bool_)
             for a, b in zip(elite.arrays(), self._elite.arrays()):
                 which |= (a != b).reshape(m, -1).any(axis=1)
             if not which.any():
+                self._ready = np.array_equal(self.record_raster, elite_raster)
                 return 0
         record_elite(
             *elite.arrays(),
@@ -95,28 +101,42 @@ class Automaton:
             self.record_raster,
             self.record,
             self.summary,
+            self.tables,
         )
         self._elite = elite.copy()
         self._lines = lines.copy()
+        self._ready = np.array_equal(self.record_raster, elite_raster)
         return int(which.sum())
 
     # ------------------------------------------------------------------ one cycle's copies
     def offspring(
-        self, genome: Genome, touched: np.ndarray, elite: Genome, lines: np.ndarray, raster
+        self,
+        genome: Genome,
+        touched: np.ndarray,
+        changed: np.ndarray,
+        elite: Genome,
+        lines: np.ndarray,
+        raster: np.ndarray,
     ):
-        """Simulate the mutated neurons ``touched`` (copies of ``elite``'s, mutated) into
-        ``raster``; returns the steps simulated (incremental) or the neurons (from rest).
-        The record must follow ``elite`` on ``lines`` (:meth:`follow`)."""
+        """Simulate the mutated neurons ``touched`` (copies of ``elite``'s, mutated; the
+        words of their changed sites in ``changed``, as the mutation reports them) into
+        ``raster``, whose rows hold the spike cache's copy of the elite's trains; returns the
+        steps simulated (incremental) or the neurons (from rest). The record must follow
+        ``elite`` on ``lines`` (:meth:`follow`)."""
         if not self.incremental:
             return self.simulate(genome, touched, lines, raster)
         return resimulate_offspring(
             *genome.arrays(),
             touched,
-            *elite.arrays(),
+            changed,
+            elite.ctype,
+            elite.readin,
             self.record,
             self.summary,
             self.record_raster,
+            self.tables,
             lines,
             *self.rules,
             raster,
+            self._ready,
         )

@@ -28,9 +28,12 @@ from numba import njit
 from numba.cpython.unsafe.numbers import trailing_zeros
 
 __all__ = [
+    "BLOCK",
+    "STEP_ON",
     "advance",
     "energy_planes",
     "fits",
+    "next_matter",
     "restore",
     "setup_neuron",
     "simulate_neuron",
@@ -40,7 +43,7 @@ __all__ = [
 
 ONE = np.uint64(1)
 ZERO = np.uint64(0)
-#: Columns of a record row: the accepted sites, then the energy bit-planes.
+#: Rows of a record (1 + B, T): the sites accepted at each step, then the energy bit-planes.
 ACCEPTED = 0
 
 
@@ -79,6 +82,10 @@ def _bit(s):
 #   pend (dmax + 1,) uint64    a ring of the same-type activations pending for the next steps
 #   reg (4,) uint64            [sites holding energy, sites with energy in flight, readout
 #                              word, number of readin enzymes]
+#   counts (4,) int64          scratch of a following run (see advance)
+#   none (0, 0) uint64         an empty record
+#   watch (4,) uint64          what a following run watches (see next_matter)
+#   lines (2 ns,) int64        the input lines it watches
 ENERGY, INFLIGHT, REFRACTORY, ENZ_SITE, ENZ_LINE = range(5)
 CHARGED, ARRIVING, READOUT, N_ENZ = range(4)
 
@@ -96,7 +103,11 @@ def workspace(ns, delays):
     ints = np.zeros((5, ns), np.int64)
     pend = np.zeros(dmax + 1, np.uint64)
     reg = np.zeros(4, np.uint64)
-    return kind, vn, nb4, ints, pend, reg
+    counts = np.zeros(4, np.int64)
+    none = np.zeros((0, 0), np.uint64)
+    watch = np.zeros(4, np.uint64)
+    lines = np.zeros(2 * ns, np.int64)
+    return kind, vn, nb4, ints, pend, reg, counts, none, watch, lines
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -160,7 +171,7 @@ def enzymes(ctype, readin, ints):
 @njit(cache=True, nogil=True, inline="always")
 def setup_neuron(ctype, map_h, map_v, readin, readout, ws):
     """Fill the static tables of ``ws`` from one neuron's genome (G, G arrays)."""
-    kind, vn, nb4, ints, _, reg = ws
+    kind, vn, nb4, ints, _, reg, _, _, _, _ = ws
     g = ctype.shape[0]
     ro = ZERO
     for r in range(g):
@@ -191,7 +202,7 @@ def input_word(k, input_lines, ints, n_enz):
 def reset(ws):
     """A neuron at rest: no energy, nothing refractory, pending or in flight. (Energies and
     energy in flight are zero outside the words ``reg[CHARGED]`` and ``reg[ARRIVING]``.)"""
-    _, _, _, ints, pend, reg = ws
+    _, _, _, ints, pend, reg, _, _, _, _ = ws
     _clear(ints, reg)
     for i in range(ints.shape[1]):
         ints[REFRACTORY, i] = -1
@@ -219,10 +230,10 @@ def _clear(ints, reg):
 def same_energy(charged, energy, rec, t):
     """Whether the energies (``energy`` on the sites of the word ``charged``) equal those
     recorded after step ``t`` in ``rec``."""
-    n_planes = rec.shape[1] - 1
+    n_planes = rec.shape[0] - 1
     held = ZERO
     for b in range(n_planes):
-        held |= rec[t, 1 + b]
+        held |= rec[1 + b, t]
     if held != charged:
         return False
     x = charged
@@ -231,7 +242,7 @@ def same_energy(charged, energy, rec, t):
         x &= x - ONE
         v = 0
         for b in range(n_planes):
-            if (rec[t, 1 + b] >> np.uint64(s)) & ONE:
+            if (rec[1 + b, t] >> np.uint64(s)) & ONE:
                 v |= 1 << b
         if v != energy[s]:
             return False
@@ -249,7 +260,7 @@ def restore(t, ws, rec, out, delays, energies, refractory_site, refractory_neuro
     this neuron's at an earlier step and in the record's state then (as when
     :mod:`anmrehab.anm.incremental` moves on from a step where they met): otherwise
     :func:`reset` first."""
-    kind, vn, nb4, ints, pend, reg = ws
+    kind, vn, nb4, ints, pend, reg, _, _, _, _ = ws
     energy = ints[ENERGY]
     inc = ints[INFLIGHT]
     ru = ints[REFRACTORY]
@@ -259,23 +270,23 @@ def restore(t, ws, rec, out, delays, energies, refractory_site, refractory_neuro
         pend[q] = ZERO
     if t == 0:
         return -(10**9)
-    n_planes = rec.shape[1] - 1
+    n_planes = rec.shape[0] - 1
     charged = ZERO
     for b in range(n_planes):
-        x = rec[t - 1, 1 + b]
+        x = rec[1 + b, t - 1]
         charged |= x
         while x:
             s = trailing_zeros(x)
             x &= x - ONE
             energy[s] |= 1 << b
     for u in range(max(0, t - refractory_site), t):
-        x = rec[u, ACCEPTED]
+        x = rec[ACCEPTED, u]
         while x:
             s = trailing_zeros(x)
             x &= x - ONE
             ru[s] = u + refractory_site
     for u in range(max(0, t - (n_slots - 1)), t):
-        x = rec[u, ACCEPTED]
+        x = rec[ACCEPTED, u]
         while x:
             s = trailing_zeros(x)
             x &= x - ONE
@@ -283,7 +294,7 @@ def restore(t, ws, rec, out, delays, energies, refractory_site, refractory_neuro
             if later >= t:
                 pend[later % n_slots] |= vn[s]
     incm = ZERO
-    x = rec[t - 1, ACCEPTED]
+    x = rec[ACCEPTED, t - 1]
     while x:
         s = trailing_zeros(x)
         x &= x - ONE
@@ -301,11 +312,85 @@ def restore(t, ws, rec, out, delays, energies, refractory_site, refractory_neuro
     return -(10**9)
 
 
-# ----------------------------------------------------------------------------- stepping
+# ----------------------------------------------------------------------------- following
+#: Steps per block of a record's summary (the OR of a block's words, to skip quiet blocks).
+BLOCK = 16
+#: A copy back in its parent's state steps on to the next step where it can differ if that is
+#: at most this many steps away, and is restored from the parent's record there if not.
+STEP_ON = 16
+#: The words of a following run's ``watch``: the sites whose processing differs from the
+#: parent's, those whose acceptance can matter (``W_DYN`` and the changed readouts), those
+#: whose MAPs feed a changed-type site, and the changed-type sites.
+W_DYN, W_ALL, W_FEED, C_KIND = range(4)
+
+
 @njit(cache=True, nogil=True, inline="always")
+def held_after(rec, t):
+    """The sites holding energy after step ``t`` of a record."""
+    held = ZERO
+    for p in range(1, rec.shape[0]):
+        held |= rec[p, t]
+    return held
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _reaches(rec, t, c_kind, w_feed):
+    """Whether a changed-type site holds energy at the gathering of step ``t`` ≥ 1: it held
+    some after step t − 1, or a site feeding it through a MAP was accepted at t − 1."""
+    if c_kind == ZERO:
+        return False
+    return (held_after(rec, t - 1) & c_kind) != ZERO or (rec[ACCEPTED, t - 1] & w_feed) != ZERO
+
+
+@njit(cache=True, nogil=True, inline="always")
+def next_matter(u, rec, summary, watch, lines, n_lines, input_lines, delta_in):
+    """The first step ≥ ``u`` at which a copy following the record ``rec`` can differ from
+    it, or ``rec.shape[1]`` (the window's length) if none: the record accepts a site of
+    ``watch[W_ALL]``; a changed-type site (``watch[C_KIND]``) holds energy from the step
+    before or receives some (a site of ``watch[W_FEED]`` was accepted the step before); or
+    an input point presents one of ``lines[:n_lines]``. ``summary`` (blocks of
+    :data:`BLOCK` steps: the OR of the accepted sites, of the sites holding energy) lets
+    quiet blocks be skipped whole."""
+    n_steps = rec.shape[1]
+    w_all = watch[W_ALL]
+    w_feed = watch[W_FEED]
+    c_kind = watch[C_KIND]
+    best = n_steps
+    if n_lines > 0:  # the next input point on a watched line
+        k = (u + delta_in - 1) // delta_in
+        while k < input_lines.shape[0] and k * delta_in < n_steps:
+            hit = False
+            for j in range(n_lines):
+                ln = lines[j]
+                if ln == input_lines[k, 0] or ln == input_lines[k, 1] or ln == input_lines[k, 2]:
+                    hit = True
+            if hit:
+                best = k * delta_in
+                break
+            k += 1
+    w_acc = w_all | w_feed
+    t = u
+    while t < best:
+        if t % BLOCK == 0 and (summary[t // BLOCK, 0] & w_acc) == ZERO:
+            # a whole block without a watched acceptance; it can be skipped if no
+            # changed-type site holds energy in it, and none receives some at its first step
+            if (summary[t // BLOCK, 1] & c_kind) == ZERO and not (
+                t > 0 and _reaches(rec, t, c_kind, w_feed)
+            ):
+                t += BLOCK
+                continue
+        if rec[ACCEPTED, t] & w_all:
+            return t
+        if t > 0 and _reaches(rec, t, c_kind, w_feed):
+            return t
+        t += 1
+    return best
+
+
+# ----------------------------------------------------------------------------- stepping
+@njit(cache=True, nogil=True)
 def advance(
     t,
-    last_fire,
     ws,
     input_lines,
     delta_in,
@@ -318,28 +403,33 @@ def advance(
     rec,
     parent,
     parent_out,
-    w_dyn,
-    counts,
+    summary,
+    watch,
+    lines,
+    n_lines,
 ):
-    """Run one neuron from its state before step ``t`` (docs/model.md §2, one step after the
-    other), writing its firings into ``out``. The whole step is written out here, in one
-    loop: numba makes a call inside the loop (with the arrays it passes) cost more than a
-    quiet step.
+    """Run one neuron (its tables set up in ``ws``) from step ``t`` on (docs/model.md §2,
+    one step after the other), writing its firings into ``out``; returns the steps run. The
+    whole step is written out here, in one loop: numba makes a call in a loop that passes
+    arrays cost more than a quiet step, and an integer division more than the rest of one.
 
-    - *Free* (``parent`` of shape (0, 0)): to the end of the window, or until nothing can
-      happen any more; quiet stretches are jumped over. With a record ``rec`` (T, 1 + B),
-      row u holds after step u the accepted sites and the B energy bit-planes (``rec`` of
-      shape (0, 0) records nothing). Returns −1.
-    - *Following* a parent's record (``parent``, ``parent_out``; used by
-      :mod:`anmrehab.anm.incremental`): ``out[u]`` is written at every step, and after each
-      step the state is compared with the parent's; ``counts`` holds how many steps in a row
-      (up to this one) accepted the same sites as the parent, accepted none of the sites of
-      ``w_dyn`` (where the two genomes' propagation or MAPs differ) and fired as the parent
-      did. It returns the first step after which the neuron is in the parent's whole state
-      (energies, refractory sites, pending and in-flight activations, the neuron's own
-      refractory period), or −1 if the window ends first.
+    - *Free* (``parent`` of shape (0, 0)): from rest at ``t`` = 0 to the end of the window,
+      or until nothing can happen any more; quiet stretches are jumped over. With a record
+      ``rec`` (1 + B, T), column u holds after step u the accepted sites and the B energy
+      bit-planes (``rec`` of shape (0, 0) records nothing).
+    - *Following* a parent's record ``parent`` (1 + B, T), ``summary`` and train
+      ``parent_out`` (used by :mod:`anmrehab.anm.incremental`): ``out`` holds the parent's
+      train, and ``t`` is the first step at which this neuron (a mutated copy) can differ.
+      It is put into the parent's state before ``t`` (:func:`restore`) and stepped, writing
+      ``out`` at every step, until it is back in the parent's whole state: the same
+      energies, the same accepted sites over the last ``max(refractory_site, dmax)`` steps,
+      none of them in ``watch[W_DYN]`` (where the two neurons' propagation or MAPs differ)
+      over the last ``dmax`` steps (so the same pending and in-flight activations), and the
+      same firings over the last ``refractory_neuron`` steps. Then it does what the parent
+      does until the next step where it can differ (:func:`next_matter`): it steps on to
+      there if that is near (:data:`STEP_ON`), or is restored there from the record.
     """
-    kind, vn, nb4, ints, pend, reg = ws
+    kind, vn, nb4, ints, pend, reg, counts, _, _, _ = ws
     energy = ints[ENERGY]
     inc = ints[INFLIGHT]
     ru = ints[REFRACTORY]
@@ -348,15 +438,36 @@ def advance(
     n_steps = out.shape[0]
     n_points = input_lines.shape[0]
     n_slots = pend.shape[0]
-    recording = rec.shape[0] > 0
-    following = parent.shape[0] > 0
-    n_planes = rec.shape[1] - 1
+    recording = rec.shape[1] > 0
+    following = parent.shape[1] > 0
+    n_planes = rec.shape[0] - 1
     dmax = n_slots - 1
-    slot = t % n_slots
-    point = (t + delta_in - 1) // delta_in  # the next input point to present
+    w_dyn = watch[W_DYN]
+    settle = max(refractory_site, dmax)
+    far = 1 << 30
+    ran = 0
+    last_fire = -(10**9)
     charged = reg[CHARGED]
     incm = reg[ARRIVING]
+    jumped = True  # (re)start: the state before step t is to be set up
     while t < n_steps:
+        if jumped:
+            if following:
+                reg[CHARGED] = charged
+                reg[ARRIVING] = incm
+                last_fire = restore(
+                    t, ws, parent, out, delays, energies, refractory_site, refractory_neuron
+                )
+                charged = reg[CHARGED]
+                incm = reg[ARRIVING]
+                counts[0] = far  # before t the copy is in the parent's state
+                counts[1] = far
+                counts[2] = far
+                counts[3] = t
+            slot = t % n_slots
+            point = (t + delta_in - 1) // delta_in  # the next input point to present
+            jumped = False
+        ran += 1
         # 1. decay, then the energy sent through MAPs at t − 1 arrives
         x = charged
         while x:
@@ -417,7 +528,7 @@ def advance(
         if fire:
             last_fire = t
         if recording:
-            rec[t, ACCEPTED] = acc
+            rec[ACCEPTED, t] = acc
             x = charged
             while x:
                 s = trailing_zeros(x)
@@ -425,22 +536,28 @@ def advance(
                 e = energy[s]
                 for b in range(n_planes):
                     if (e >> b) & 1:
-                        rec[t, 1 + b] |= _bit(s)
+                        rec[1 + b, t] |= _bit(s)
         if following:
             out[t] = 1 if fire else 0
-            counts[0] = counts[0] + 1 if acc == parent[t, ACCEPTED] else 0
+            counts[0] = counts[0] + 1 if acc == parent[ACCEPTED, t] else 0
             counts[1] = counts[1] + 1 if (acc & w_dyn) == ZERO else 0
             counts[2] = counts[2] + 1 if out[t] == parent_out[t] else 0
             if (
-                counts[0] >= refractory_site
-                and counts[0] >= dmax
+                t >= counts[3]
+                and counts[0] >= settle
                 and counts[1] >= dmax
                 and counts[2] >= refractory_neuron
                 and same_energy(charged, energy, parent, t)
             ):
-                reg[CHARGED] = charged
-                reg[ARRIVING] = incm
-                return t
+                # back in the parent's state: on to the next step where it can differ
+                nxt = next_matter(t + 1, parent, summary, watch, lines, n_lines, input_lines, delta_in)
+                if nxt >= n_steps:
+                    break
+                if nxt - t > STEP_ON:
+                    t = nxt
+                    jumped = True
+                    continue
+                counts[3] = nxt
         else:
             if fire:
                 out[t] = 1
@@ -462,7 +579,7 @@ def advance(
             slot = 0
     reg[CHARGED] = charged
     reg[ARRIVING] = incm
-    return -1
+    return ran
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -493,15 +610,15 @@ def simulate_neuron(
     ws,
 ):
     """Simulate one neuron from rest over ``len(out)`` steps into ``out`` (cleared here),
-    recording its states into ``rec`` (T, 1 + B) unless it has shape (0, 0)."""
+    recording its states into ``rec`` (1 + B, T) unless it has shape (0, 0)."""
     reset(ws)
     out[:] = 0
-    if rec.shape[0] > 0:
+    if rec.shape[1] > 0:
         rec[:, :] = ZERO
     setup_neuron(ctype, map_h, map_v, readin, readout, ws)
+    none = ws[7]
     advance(
         0,
-        -(10**9),
         ws,
         input_lines,
         delta_in,
@@ -512,10 +629,12 @@ def simulate_neuron(
         refractory_neuron,
         out,
         rec,
-        np.zeros((0, 0), np.uint64),
+        none,
         out,
-        ZERO,
-        np.zeros(3, np.int64),
+        none,
+        ws[8],
+        ws[9],
+        0,
     )
 
 
@@ -540,7 +659,7 @@ def simulate_population_bits(
     same spike trains), for grids of at most 64 sites. Returns the number of neurons simulated."""
     n_sub, n_neu = which.shape
     ws = workspace(ctype.shape[2] * ctype.shape[3], delays)
-    none = np.zeros((0, 0), np.uint64)
+    none = ws[7]
     count = 0
     for s in range(n_sub):
         for n in range(n_neu):

@@ -212,13 +212,19 @@ def decode_into(raster, mask, consts, per_group, flags, weights, work, out):
 
 
 @njit(cache=True, nogil=True)
-def _group_unchanged(raster, mask, base_raster, base_mask, lo, hi):
+def _group_unchanged(raster, mask, differs, base_raster, base_mask, lo, hi):
     """Whether neurons ``lo..hi − 1`` decode as in the base: the same mask bits, and the
-    same spike trains where enabled."""
+    same spike trains where enabled (``differs[n]`` false says a train is the base's; an
+    empty ``differs`` says nothing, and the trains are compared)."""
+    known = differs.shape[0] > 0
     for n in range(lo, hi):
         if mask[n] != base_mask[n]:
             return False
         if mask[n]:
+            if known:
+                if differs[n]:
+                    return False
+                continue
             a = raster[n]
             b = base_raster[n]
             for t in range(a.shape[0]):
@@ -231,6 +237,7 @@ def _group_unchanged(raster, mask, base_raster, base_mask, lo, hi):
 def decode_candidates(
     rasters,
     masks,
+    differs,
     base_raster,
     base_mask,
     base_out,
@@ -243,19 +250,28 @@ def decode_candidates(
     same,
 ):
     """Decode candidates i = 0 .. len(outs) − 1: candidate i is ``rasters[i]`` under
-    ``masks[i]`` (a single raster or mask is shared by all). A group whose mask bits and
-    enabled spike trains are the base's (the elite's, whose output is ``base_out``) takes the
-    base's output as it is; the others are decoded. ``same[i]``: the whole output equals the
+    ``masks[i]`` (a single raster or mask is shared by all); ``differs[i, n]`` says whether
+    its neuron n's train may differ from the base's (``differs`` of shape (0, 0): unknown,
+    compare the trains; (1, M): shared by all). A group whose mask bits and enabled spike
+    trains are the base's (the elite's, whose output is ``base_out``) takes the base's
+    output as it is; the others are decoded. ``same[i]``: the whole output equals the
     base's, value for value (as :func:`same_output`)."""
     n_groups = base_out.shape[0]
     per = base_raster.shape[0] // n_groups
+    none = differs[0:0, 0] if differs.shape[0] == 0 else differs[0]
     for i in range(outs.shape[0]):
         raster = rasters[i] if rasters.shape[0] > 1 else rasters[0]
         mask = masks[i] if masks.shape[0] > 1 else masks[0]
+        if differs.shape[0] == 0:
+            diff = none
+        else:
+            diff = differs[i] if differs.shape[0] > 1 else differs[0]
         equal = True
         for g in range(n_groups):
             row = outs[i, g]
-            if _group_unchanged(raster, mask, base_raster, base_mask, g * per, (g + 1) * per):
+            if _group_unchanged(
+                raster, mask, diff, base_raster, base_mask, g * per, (g + 1) * per
+            ):
                 row[:] = base_out[g]
             else:
                 decode_group(raster, mask, g, consts, per_group, flags, weights, work, row)
@@ -322,13 +338,16 @@ class Decoder:
         )
         return out
 
-    def candidates(self, rasters, masks, base_raster, base_mask, base_out, outs, same) -> None:
+    def candidates(
+        self, rasters, masks, differs, base_raster, base_mask, base_out, outs, same
+    ) -> None:
         """Decode candidates into ``outs`` (C, G, n_out), reusing the base's groups where
         they are unchanged; ``same`` (C,) says which equal the base's output
         (:func:`decode_candidates`)."""
         decode_candidates(
             rasters,
             masks,
+            differs,
             base_raster,
             base_mask,
             base_out,

@@ -29,7 +29,7 @@ import numpy as np
 from anmrehab.anm.checkpoint import load_checkpoint, save_checkpoint
 from anmrehab.anm.encoding import Decoder, encode_input
 from anmrehab.anm.genome import random_genome
-from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_offspring
+from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, breed, mutate_masks
 from anmrehab.anm.params import ANMParams
 from anmrehab.anm.simulation import Automaton
 from anmrehab.anm.state import CYTOSKELETAL, LEVELS, REFERENCE, ANMState, level_of
@@ -37,6 +37,9 @@ from anmrehab.anm.task import Task
 from anmrehab.errors import OptionError, ShapeError
 
 __all__ = ["ANM", "LEVELS", "ANMState", "level_of", "make_rng"]
+
+#: "Which trains differ from the elite's is not known": the decoder compares them.
+_UNKNOWN = np.zeros((0, 0), np.bool_)
 
 
 class ANM:
@@ -67,6 +70,10 @@ class ANM:
         self._same: np.ndarray | None = None
         self._classes: list[np.ndarray] = []  # the class each copy mutates, by cycle mod 4
         self._touched = np.zeros((0, 0), np.bool_)
+        self._differs_known = False  # the Automaton knows which trains differ from the elite's
+        self._stale = np.zeros((0, 0), np.bool_)  # subnets' neurons that differ from the elite
+        self._all_stale = True  # … or all of them (a new state, task or input)
+        self._elite_trains = np.zeros((0, 0), np.bool_)
         if state is not None:
             self.state = state
             self.task = None
@@ -183,6 +190,8 @@ class ANM:
         """The decoded outputs kept between cycles are stale (a new task or decoder)."""
         self._elite_out = None
         self._outs = None
+        self._differs_known = False
+        self._all_stale = True
 
     def _elite_output(self) -> np.ndarray:
         """The elite's decoded output under the best mask, decoded once per change of either."""
@@ -191,9 +200,10 @@ class ANM:
             self._elite_out = self._decoder(st.elite_raster, st.mask)
         return self._elite_out
 
-    def _scores(self, rasters: np.ndarray, masks: np.ndarray) -> np.ndarray:
+    def _scores(self, rasters: np.ndarray, masks: np.ndarray, differs: np.ndarray):
         """Fitness of each candidate: ``rasters[i]`` under ``masks[i]`` (one raster or one
-        mask is shared by all). A group unchanged from the elite's (the same enabled spike
+        mask is shared by all; ``differs``: which trains may differ from the elite's, see
+        :func:`~anmrehab.anm.decoder.decode_candidates`). A group unchanged from the elite's (the same enabled spike
         trains, the same mask bits) takes the elite's decoded output instead of being decoded
         again. With ``skip_repeats``, an output identical to the elite's is given the elite's
         known fitness without scoring it again (the fitness is a function of the output
@@ -206,7 +216,7 @@ class ANM:
             self._same = np.empty(n, np.bool_)
         outs, same = self._outs[:n], self._same[:n]
         self._decoder.candidates(
-            rasters, masks, st.elite_raster, st.mask, self._elite_output(), outs, same
+            rasters, masks, differs, st.elite_raster, st.mask, self._elite_output(), outs, same
         )
         fits = np.empty(n)
         fitness = self.task.fitness
@@ -246,36 +256,52 @@ class ANM:
         st, p = self.state, self.params
         n_sub, m = st.raster.shape[:2]
         # I. evaluate every subnet under the best mask
-        fits = self._scores(st.raster, st.mask[None])
+        differs = self._auto.differs if self._differs_known else _UNKNOWN
+        fits = self._scores(st.raster, st.mask[None], differs)
         b = int(np.argmin(fits))
-        if fits[b] < st.elite_fitness:  # an equal DTW does not replace the elite
+        improved = bool(fits[b] < st.elite_fitness)  # an equal DTW does not replace the elite
+        if improved:
             st.elite = st.genome[b].copy()
             st.elite_raster = st.raster[b].copy()
             st.elite_fitness = float(fits[b])
             self._elite_out = self._outs[b].copy()
             self._auto.follow(st.elite, st.input_lines, st.elite_raster)
-        # II. copy the elite (and its spike trains) into every subnet
-        st.genome[:] = st.elite
-        st.raster[:] = st.elite_raster[None]
-        # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4
+        # II. copy the elite (and its spike trains) into every subnet: only the neurons that
+        # differ from it, those mutated in the last cytoskeletal cycle (and, with a new
+        # elite, those it was mutated in); everything the first time
         if self._touched.shape != (n_sub, m):
             self._touched = np.zeros((n_sub, m), np.bool_)
             self._changed = np.zeros((n_sub, m, 4), np.uint64)
+            self._stale = np.ones((n_sub, m), np.bool_)
             self._classes = [  # copy 0 is not mutated
                 np.array([-1] + [(j + c) % N_CLASSES for j in range(1, n_sub)], np.int64)
                 for c in range(N_CLASSES)
             ]
+        elif self._all_stale:
+            self._stale[:] = True
+        else:
+            np.copyto(self._stale, self._touched)
+            if improved:
+                self._stale |= self._touched[b]
+        self._all_stale = False
+        # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4
         classes = self._classes[st.cycle % N_CLASSES]
         uniforms = st.rng.random((n_sub, m, UNIFORMS_PER_NEURON))
         touched = self._touched
         touched[:] = False
-        g = st.genome
-        mutate_offspring(
+        g, e = st.genome, st.elite
+        breed(
             g.ctype,
             g.map_h,
             g.map_v,
             g.readin,
             g.readout,
+            e.ctype,
+            e.map_h,
+            e.map_v,
+            e.readin,
+            e.readout,
+            self._stale,
             classes,
             uniforms,
             p.p_neuron_mutation,
@@ -285,16 +311,18 @@ class ANM:
         )
         if not self.use_cache:  # re-simulate everyone: slower, and the same result
             touched[:] = True
-            self._simulate(touched)
-        else:
-            self._auto.offspring(
-                st.genome, touched, self._changed, st.elite, st.input_lines, st.raster
-            )
+        self._auto.offspring(
+            g, touched, self._changed, self._stale, e, st.elite_raster, st.input_lines, st.raster
+        )
+        self._differs_known = self._auto.differs.shape == touched.shape
 
     def _reference_cycle(self) -> None:
         st, p = self.state, self.params
         # I. evaluate each high-level neuron's mask on the elite (its trains are cached)
-        fits = self._scores(st.elite_raster[None], st.masks)
+        m = st.elite_raster.shape[0]
+        if self._elite_trains.shape != (1, m):
+            self._elite_trains = np.zeros((1, m), np.bool_)  # the candidates' trains: the elite's
+        fits = self._scores(st.elite_raster[None], st.masks, self._elite_trains)
         b = int(np.argmin(fits))
         if fits[b] < st.elite_fitness:
             st.mask = st.masks[b].copy()

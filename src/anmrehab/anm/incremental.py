@@ -42,33 +42,35 @@ from numba.cpython.unsafe.numbers import trailing_zeros
 
 from anmrehab.anm.cytoskeleton_bits import (
     ACCEPTED,
+    BLOCK,
+    C_KIND,
     ENZ_LINE,
     ENZ_SITE,
     N_ENZ,
     ONE,
     READOUT,
+    W_ALL,
+    W_DYN,
+    W_FEED,
     ZERO,
     advance,
     enzymes,
+    next_matter,
     reset,
-    restore,
     simulate_neuron,
     site_entry,
     site_tables,
     workspace,
 )
+from anmrehab.anm.cytoskeleton_bits import held_after as _held
 
 __all__ = [
-    "BLOCK",
     "changed_sites",
-    "next_matter",
     "record_elite",
     "resimulate_offspring",
     "tables_for",
 ]
 
-#: Steps per block of a record's summary (the OR of a block's words, to skip quiet blocks).
-BLOCK = 16
 #: The rows of a mutation's report (:func:`anmrehab.anm.mutation.mutate_offspring`) and of
 #: :func:`changed_sites`: the words of the sites whose type, MAP edges, readout enzyme or
 #: readin enzyme changed.
@@ -83,25 +85,26 @@ def _bit(s):
 # ----------------------------------------------------------------------------- the elite
 def tables_for(m: int, ns: int):
     """Room for the static tables of ``m`` recorded neurons of ``ns`` sites (the elite's):
-    their types, same-type neighbours, MAP receivers, readin enzymes, readout words and
-    enzyme counts (:func:`anmrehab.anm.cytoskeleton_bits.setup_neuron`)."""
+    their types, same-type neighbours, MAP receivers, readin enzymes (site, line), and per
+    neuron (readout word, enzyme count, sites ever accepted, sites ever holding energy)
+    (:func:`anmrehab.anm.cytoskeleton_bits.setup_neuron`)."""
     return (
         np.zeros((m, ns), np.int8),
         np.zeros((m, ns), np.uint64),
         np.zeros((m, ns, 4), np.int8),
         np.zeros((m, 2, ns), np.int64),
-        np.zeros((m, 2), np.uint64),
+        np.zeros((m, 4), np.uint64),
     )
 
 
 @njit(cache=True, nogil=True)
 def summarise(rec, summary):
     """``summary[b]`` = (OR of the accepted sites, OR of the sites holding energy) over the
-    steps of block b (:data:`BLOCK` steps each) of the record ``rec`` (T, 1 + B)."""
+    steps of block b (:data:`BLOCK` steps each) of the record ``rec`` (1 + B, T)."""
     summary[:, :] = ZERO
-    for t in range(rec.shape[0]):
+    for t in range(rec.shape[1]):
         b = t // BLOCK
-        summary[b, 0] |= rec[t, ACCEPTED]
+        summary[b, 0] |= rec[ACCEPTED, t]
         summary[b, 1] |= _held(rec, t)
 
 
@@ -127,9 +130,9 @@ def record_elite(
 ):
     """Simulate the elite's neurons ``n`` with ``which[n]`` (genome arrays (M, G, G)) from
     rest: their trains into ``raster[n]``, their states after every step into ``rec[n]``
-    (T, 1 + B) and ``summary[n]``, their static tables into ``tables`` (:func:`tables_for`)."""
+    (1 + B, T) and ``summary[n]``, their static tables into ``tables`` (:func:`tables_for`)."""
     ws = workspace(ctype.shape[1] * ctype.shape[2], delays)
-    kind, vn, nb4, ints, _, reg = ws
+    kind, vn, nb4, ints, _, reg, _, _, _, _ = ws
     t_kind, t_vn, t_nb4, t_enz, t_reg = tables
     count = 0
     for n in range(which.shape[0]):
@@ -160,6 +163,11 @@ def record_elite(
         t_enz[n, 1] = ints[ENZ_LINE]
         t_reg[n, 0] = reg[READOUT]
         t_reg[n, 1] = reg[N_ENZ]
+        t_reg[n, 2] = ZERO
+        t_reg[n, 3] = ZERO
+        for b in range(summary.shape[1]):
+            t_reg[n, 2] |= summary[n, b, 0]
+            t_reg[n, 3] |= summary[n, b, 1]
         count += 1
     return count
 
@@ -203,63 +211,6 @@ def neighbourhood(word, g):
         out |= _bit(((r - 1) % g) * g + c) | _bit(((r + 1) % g) * g + c)
         out |= _bit(r * g + (c - 1) % g) | _bit(r * g + (c + 1) % g)
     return out
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _held(rec, t):
-    """The sites holding energy after step ``t`` of a record."""
-    held = ZERO
-    for p in range(1, rec.shape[1]):
-        held |= rec[t, p]
-    return held
-
-
-@njit(cache=True, nogil=True, inline="always")
-def next_matter(u, rec, summary, w_all, w_feed, c_type, lines, n_lines, input_lines, delta_in):
-    """The first step ≥ ``u`` at which the change can matter (see the module docstring), or
-    ``len(rec)`` if none: the parent accepts a site of ``w_all``; a site of ``c_type`` holds
-    energy from the step before or receives some (a site of ``w_feed`` was accepted the step
-    before); or an input point presents one of ``lines[:n_lines]``."""
-    n_steps = rec.shape[0]
-    best = n_steps
-    if n_lines > 0:  # the next input point on a watched line
-        k = (u + delta_in - 1) // delta_in
-        while k < input_lines.shape[0] and k * delta_in < n_steps:
-            hit = False
-            for j in range(n_lines):
-                ln = lines[j]
-                if ln == input_lines[k, 0] or ln == input_lines[k, 1] or ln == input_lines[k, 2]:
-                    hit = True
-            if hit:
-                best = k * delta_in
-                break
-            k += 1
-    w_acc = w_all | w_feed
-    t = u
-    while t < best:
-        if t % BLOCK == 0 and (summary[t // BLOCK, 0] & w_acc) == ZERO:
-            # a whole block without a watched acceptance; it can be skipped if no
-            # changed-type site holds energy in it, and none receives some at its first step
-            if (summary[t // BLOCK, 1] & c_type) == ZERO and not (
-                t > 0 and _reaches(rec, t, c_type, w_feed)
-            ):
-                t += BLOCK
-                continue
-        if rec[t, ACCEPTED] & w_all:
-            return t
-        if t > 0 and _reaches(rec, t, c_type, w_feed):
-            return t
-        t += 1
-    return best
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _reaches(rec, t, c_type, w_feed):
-    """Whether a changed-type site holds energy at the gathering of step ``t`` ≥ 1: it held
-    some after step t − 1, or a site feeding it through a MAP was accepted at t − 1."""
-    if c_type == ZERO:
-        return False
-    return (_held(rec, t - 1) & c_type) != ZERO or (rec[t - 1, ACCEPTED] & w_feed) != ZERO
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -333,7 +284,7 @@ def _copy_tables(tables, n, w_proc, change, ctype, map_h, map_v, readin, ws):
     """The mutated neuron's tables in ``ws``: its parent's (``tables[·][n]``), with the
     entries of the sites ``w_proc`` computed again, the readout word and (if a readin enzyme
     or a type changed) the enzymes."""
-    kind, vn, nb4, ints, _, reg = ws
+    kind, vn, nb4, ints, _, reg, _, _, _, _ = ws
     t_kind, t_vn, t_nb4, t_enz, t_reg = tables
     ns = kind.shape[0]
     for s in range(ns):
@@ -373,7 +324,7 @@ def refire(rec, summary, ro, refractory_neuron, out):
                 out[u] = 0
             t += BLOCK
             continue
-        if (rec[t, ACCEPTED] & ro) != ZERO and t - last_fire > refractory_neuron:
+        if (rec[ACCEPTED, t] & ro) != ZERO and t - last_fire > refractory_neuron:
             out[t] = 1
             last_fire = t
         else:
@@ -407,8 +358,6 @@ def resimulate_neuron(
     out,
     ready,
     ws,
-    lines,
-    counts,
 ):
     """The spike train of a mutated copy of the elite's neuron ``n`` into ``out`` (which
     holds the parent's train already if ``ready``), from that neuron's record ``p_rec``,
@@ -421,63 +370,50 @@ def resimulate_neuron(
     c_ro = change[C_READOUT]
     if (c_type | change[C_MAP] | c_ro | change[C_READIN]) == ZERO:
         return 0
+    lines = ws[9]
     w_dyn = _processing_changed(tables, n, change, ctype, map_h, map_v)
     n_lines = _enzyme_lines(c_type | change[C_READIN], p_ctype, p_readin, ctype, readin, lines)
     if w_dyn == ZERO and n_lines == 0:
         # the same dynamics step for step: only which accepted sites fire can differ
-        if c_ro != ZERO:
+        if (c_ro & tables[4][n, 2]) != ZERO:  # a changed readout site is ever accepted
             refire(p_rec, p_summary, tables[4][n, 0] ^ c_ro, refractory_neuron, out)
         return 0
-    w_all = w_dyn | c_ro
-    w_feed = _feeders(tables, n, c_type, ctype.shape[0]) if c_type != ZERO else ZERO
-    n_steps = out.shape[0]
-    t = next_matter(
-        0, p_rec, p_summary, w_all, w_feed, c_type, lines, n_lines, input_lines, delta_in
-    )
-    if t >= n_steps:
+    watch = ws[8]
+    watch[W_DYN] = w_dyn
+    watch[W_ALL] = w_dyn | c_ro
+    watch[W_FEED] = _feeders(tables, n, c_type, ctype.shape[0]) if c_type != ZERO else ZERO
+    watch[C_KIND] = c_type
+    ever_acc, ever_held = tables[4][n, 2], tables[4][n, 3]
+    if (
+        n_lines == 0
+        and (ever_acc & (watch[W_ALL] | watch[W_FEED])) == ZERO
+        and (ever_held & c_type) == ZERO
+    ):
+        return 0  # the changed sites are never involved in this presentation
+    t = next_matter(0, p_rec, p_summary, watch, lines, n_lines, input_lines, delta_in)
+    if t >= out.shape[0]:
         return 0
     reset(ws)
     _copy_tables(tables, n, w_dyn, change, ctype, map_h, map_v, readin, ws)
-    none = np.zeros((0, 0), np.uint64)
-    simulated = 0
-    far = 1 << 30
-    while t < n_steps:
-        last_fire = restore(t, ws, p_rec, out, delays, energies, refractory_site, refractory_neuron)
-        counts[:] = far  # before t the copy is in the parent's state
-        met = advance(
-            t,
-            last_fire,
-            ws,
-            input_lines,
-            delta_in,
-            delays,
-            energies,
-            thresholds,
-            refractory_site,
-            refractory_neuron,
-            out,
-            none,
-            p_rec,
-            p_out,
-            w_dyn,
-            counts,
-        )
-        if met < 0:
-            return simulated + n_steps - t
-        simulated += met + 1 - t
-        t = next_matter(
-            met + 1,
-            p_rec,
-            p_summary,
-            w_all,
-            w_feed,
-            c_type,
-            lines,
-            n_lines,
-            input_lines,
-            delta_in,
-        )
-    return simulated
+    return advance(
+        t,
+        ws,
+        input_lines,
+        delta_in,
+        delays,
+        energies,
+        thresholds,
+        refractory_site,
+        refractory_neuron,
+        out,
+        ws[7],
+        p_rec,
+        p_out,
+        p_summary,
+        watch,
+        lines,
+        n_lines,
+    )
 
 
 @njit(cache=True, nogil=True)
@@ -489,6 +425,7 @@ def resimulate_offspring(
     readout,
     which,
     changed,
+    stale,
     e_ctype,
     e_readin,
     e_rec,
@@ -502,48 +439,62 @@ def resimulate_offspring(
     thresholds,
     refractory_site,
     refractory_neuron,
-    raster,
+    base_raster,
     ready,
+    raster,
+    differs,
 ):
-    """Every neuron ``(s, n)`` with ``which[s, n]``, a mutated copy of the elite's neuron n
-    whose changed sites are ``changed[s, n]`` (the mutation's report), into
-    ``raster[s, n]`` (whose rows hold the elite's trains already if ``ready``): the same
-    trains as simulating each from rest. ``e_ctype``,
-    ``e_readin`` are the elite's genome arrays (M, G, G); ``e_rec``, ``e_summary``,
-    ``e_raster``, ``tables`` its record (:func:`record_elite`). Returns the steps simulated."""
+    """A cycle's spike cache: every neuron ``(s, n)`` with ``which[s, n]``, a mutated copy
+    of the elite's neuron n whose changed sites are ``changed[s, n]`` (the mutation's
+    report), into ``raster[s, n]``: the same trains as simulating each from rest. The other
+    rows of ``raster`` become (where ``stale``) or are already the cache's copy of the
+    elite's trains, ``base_raster`` (M, T), which is the record's ``e_raster`` if ``ready``.
+    ``e_ctype``, ``e_readin`` are the elite's genome arrays (M, G, G); ``e_rec``,
+    ``e_summary``, ``e_raster``, ``tables`` its record (:func:`record_elite`).
+    ``differs[s, n]`` is set to whether the train differs from ``base_raster[n]``. Returns
+    the steps simulated."""
     n_sub, n_neu = which.shape
     ws = workspace(ctype.shape[2] * ctype.shape[3], delays)
-    lines = np.empty(2 * ctype.shape[2] * ctype.shape[3], np.int64)
-    counts = np.zeros(3, np.int64)
+    n_steps = raster.shape[2]
     total = 0
-    for s in range(n_sub):
-        for n in range(n_neu):
-            if which[s, n]:
-                total += resimulate_neuron(
-                    e_ctype[n],
-                    e_readin[n],
-                    e_rec[n],
-                    e_summary[n],
-                    e_raster[n],
-                    tables,
-                    n,
-                    changed[s, n],
-                    ctype[s, n],
-                    map_h[s, n],
-                    map_v[s, n],
-                    readin[s, n],
-                    readout[s, n],
-                    input_lines,
-                    delta_in,
-                    delays,
-                    energies,
-                    thresholds,
-                    refractory_site,
-                    refractory_neuron,
-                    raster[s, n],
-                    ready,
-                    ws,
-                    lines,
-                    counts,
-                )
+    for n in range(n_neu):  # neuron by neuron: its copies share the elite neuron's record
+        for s in range(n_sub):
+            differs[s, n] = False
+            row = raster[s, n]
+            if not which[s, n]:
+                if stale[s, n]:
+                    for t in range(n_steps):
+                        row[t] = base_raster[n, t]
+                continue
+            steps = resimulate_neuron(
+                e_ctype[n],
+                e_readin[n],
+                e_rec[n],
+                e_summary[n],
+                e_raster[n],
+                tables,
+                n,
+                changed[s, n],
+                ctype[s, n],
+                map_h[s, n],
+                map_v[s, n],
+                readin[s, n],
+                readout[s, n],
+                input_lines,
+                delta_in,
+                delays,
+                energies,
+                thresholds,
+                refractory_site,
+                refractory_neuron,
+                row,
+                ready and not stale[s, n],
+                ws,
+            )
+            total += steps
+            if steps > 0 or changed[s, n, C_READOUT] != ZERO or not ready:
+                for t in range(n_steps):
+                    if row[t] != base_raster[n, t]:
+                        differs[s, n] = True
+                        break
     return total

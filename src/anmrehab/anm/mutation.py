@@ -23,6 +23,7 @@ __all__ = [
     "N_CLASSES",
     "UNIFORMS_PER_NEURON",
     "apply_mask_flips",
+    "breed",
     "mask_draws",
     "mutate_masks",
     "mutate_offspring",
@@ -34,7 +35,7 @@ CLASS_NAMES = ("MAP", "component type", "readin enzyme", "readout enzyme")
 UNIFORMS_PER_NEURON = 5  # [decide, a, b, c, spare]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _pick(u, n):
     i = int(u * n)
     return n - 1 if i >= n else i
@@ -44,7 +45,7 @@ def _pick(u, n):
 NOTHING, MAP_H, MAP_V, TYPE, READIN, READOUT = -1, 0, 1, 2, 3, 4
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_lines):
     """Mutate one neuron in class ``cls``; return what changed, ``(what, site, site)``:
     a MAP edge's site (``MAP_H``: to its right, ``MAP_V``: below it), a site's type, or a
@@ -143,7 +144,7 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
         return NOTHING, -1, -1
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _site_word(s, g):
     return np.uint64(1) << np.uint64(s) if 0 <= s < 64 and g * g <= 64 else np.uint64(0)
 
@@ -187,7 +188,8 @@ def mutate_offspring(
             if not report:
                 continue
             w = changed[s, n]
-            w[:] = 0
+            for i in range(4):
+                w[i] = 0
             if what == MAP_H or what == MAP_V:
                 r, c = a // g, a % g
                 other = r * g + (c + 1) % g if what == MAP_H else ((r + 1) % g) * g + c
@@ -217,6 +219,65 @@ def mutate_population(
         n_lines,
         touched,
         np.zeros((0, 0, 4), np.uint64),
+    )
+
+
+@njit(cache=True, nogil=True)
+def _copy_rows(dst, src, stale):
+    """``dst[s, n] = src[n]`` where ``stale[s, n]``, on flat rows of sites (numba's copy
+    of a small sub-array is slower than this loop)."""
+    n_sub, n_neu = stale.shape
+    ns = dst.shape[2] * dst.shape[3]
+    d = dst.reshape(n_sub * n_neu, ns)
+    e = src.reshape(n_neu, ns)
+    for s in range(n_sub):
+        for n in range(n_neu):
+            if stale[s, n]:
+                row = s * n_neu + n
+                for i in range(ns):
+                    d[row, i] = e[n, i]
+
+
+@njit(cache=True, nogil=True)
+def breed(
+    ctype,
+    map_h,
+    map_v,
+    readin,
+    readout,
+    e_ctype,
+    e_map_h,
+    e_map_v,
+    e_readin,
+    e_readout,
+    stale,
+    classes,
+    uniforms,
+    p_neuron,
+    n_lines,
+    touched,
+    changed,
+):
+    """A cycle's copies: every subnet a copy of the elite (arrays ``e_*``, (M, G, G)),
+    then mutated as by :func:`mutate_offspring`. Only the neurons with ``stale[s, n]`` are
+    copied: the others must equal the elite's already (the same result as copying all)."""
+    _copy_rows(ctype, e_ctype, stale)
+    _copy_rows(map_h, e_map_h, stale)
+    _copy_rows(map_v, e_map_v, stale)
+    _copy_rows(readin, e_readin, stale)
+    _copy_rows(readout, e_readout, stale)
+    mutate_offspring(
+        ctype,
+        map_h,
+        map_v,
+        readin,
+        readout,
+        classes,
+        uniforms,
+        p_neuron,
+        n_lines,
+        touched,
+        changed,
     )
 
 

@@ -47,11 +47,14 @@ class Automaton:
         self.n_planes = energy_planes(params)
         self._elite: Genome | None = None  # the genome the record describes
         self._lines: np.ndarray | None = None
-        self.record: np.ndarray | None = None  # (M, T, 1 + B) uint64
+        self.record: np.ndarray | None = None  # (M, 1 + B, T) uint64
         self.summary: np.ndarray | None = None  # (M, ceil(T / BLOCK), 2) uint64
         self.record_raster: np.ndarray | None = None  # (M, T) uint8: the elite's own trains
         self.tables: tuple | None = None  # the elite's neurons' static tables
         self._ready = False  # the record's trains are the spike cache's copy of the elite's
+        #: (S, M): whether each neuron's train may differ from the elite's after
+        #: :meth:`offspring`; (0, 0) when not known.
+        self.differs = np.zeros((0, 0), np.bool_)
 
     # ------------------------------------------------------------------ from rest
     def simulate(self, genome: Genome, which: np.ndarray, lines: np.ndarray, raster: np.ndarray):
@@ -76,12 +79,12 @@ class Automaton:
         m, steps = elite.ctype.shape[0], self.params.window(lines.shape[0])
         fresh = (
             self.record is None
-            or self.record.shape[:2] != (m, steps)
+            or self.record.shape[::2] != (m, steps)
             or self._lines is None
             or not np.array_equal(self._lines, lines)
         )
         if fresh:
-            self.record = np.zeros((m, steps, 1 + self.n_planes), np.uint64)
+            self.record = np.zeros((m, 1 + self.n_planes, steps), np.uint64)
             self.summary = np.zeros((m, -(-steps // BLOCK), 2), np.uint64)
             self.record_raster = np.zeros((m, steps), np.uint8)
             self.tables = tables_for(m, self.params.grid**2)
@@ -114,21 +117,30 @@ class Automaton:
         genome: Genome,
         touched: np.ndarray,
         changed: np.ndarray,
+        stale: np.ndarray,
         elite: Genome,
+        elite_raster: np.ndarray,
         lines: np.ndarray,
         raster: np.ndarray,
     ):
-        """Simulate the mutated neurons ``touched`` (copies of ``elite``'s, mutated; the
-        words of their changed sites in ``changed``, as the mutation reports them) into
-        ``raster``, whose rows hold the spike cache's copy of the elite's trains; returns the
-        steps simulated (incremental) or the neurons (from rest). The record must follow
-        ``elite`` on ``lines`` (:meth:`follow`)."""
+        """A cycle's spike cache: the mutated neurons ``touched`` (copies of ``elite``'s,
+        mutated; the words of their changed sites in ``changed``, as the mutation reports
+        them) simulated into ``raster``, and the rows ``stale`` among the others set to the
+        cache's copy of the elite's trains, ``elite_raster`` (the others hold it already).
+        Returns the steps simulated (incremental) or the neurons (from rest). The record
+        must follow ``elite`` on ``lines`` (:meth:`follow`). Afterwards :attr:`differs`
+        says which trains differ from ``elite_raster``, where known."""
         if not self.incremental:
+            self.differs = np.zeros((0, 0), np.bool_)
+            raster[stale] = np.broadcast_to(elite_raster, raster.shape)[stale]
             return self.simulate(genome, touched, lines, raster)
+        if self.differs.shape != touched.shape:
+            self.differs = np.zeros(touched.shape, np.bool_)
         return resimulate_offspring(
             *genome.arrays(),
             touched,
             changed,
+            stale,
             elite.ctype,
             elite.readin,
             self.record,
@@ -137,6 +149,8 @@ class Automaton:
             self.tables,
             lines,
             *self.rules,
-            raster,
+            elite_raster,
             self._ready,
+            raster,
+            self.differs,
         )

@@ -27,21 +27,19 @@ from collections.abc import Callable
 import numpy as np
 
 from anmrehab.anm.checkpoint import load_checkpoint, save_checkpoint
-from anmrehab.anm.cytoskeleton import (
-    rule_args,
-    simulate_population,
-    simulate_population_parallel,
-)
-from anmrehab.anm.decoder import same_output
 from anmrehab.anm.encoding import Decoder, encode_input
 from anmrehab.anm.genome import random_genome
-from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_masks, mutate_population
+from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, breed, mutate_masks
 from anmrehab.anm.params import ANMParams
+from anmrehab.anm.simulation import Automaton
 from anmrehab.anm.state import CYTOSKELETAL, LEVELS, REFERENCE, ANMState, level_of
 from anmrehab.anm.task import Task
 from anmrehab.errors import OptionError, ShapeError
 
 __all__ = ["ANM", "LEVELS", "ANMState", "level_of", "make_rng"]
+
+#: "Which trains differ from the elite's is not known": the decoder compares them.
+_UNKNOWN = np.zeros((0, 0), np.bool_)
 
 
 class ANM:
@@ -66,8 +64,16 @@ class ANM:
         self.params = params if params is not None else ANMParams()
         self.parallel = parallel
         self.use_cache = use_cache
-        self._sim = simulate_population_parallel if parallel else simulate_population
-        self._rules = rule_args(self.params)
+        self._auto = Automaton(self.params, parallel=parallel, incremental=use_cache)
+        self._elite_out: np.ndarray | None = None  # the elite's output under the best mask
+        self._outs: np.ndarray | None = None  # the candidates' outputs of the last cycle
+        self._same: np.ndarray | None = None
+        self._classes: list[np.ndarray] = []  # the class each copy mutates, by cycle mod 4
+        self._touched = np.zeros((0, 0), np.bool_)
+        self._differs_known = False  # the Automaton knows which trains differ from the elite's
+        self._stale = np.zeros((0, 0), np.bool_)  # subnets' neurons that differ from the elite
+        self._all_stale = True  # … or all of them (a new state, task or input)
+        self._elite_trains = np.zeros((0, 0), np.bool_)
         if state is not None:
             self.state = state
             self.task = None
@@ -104,6 +110,7 @@ class ANM:
         self.task = task
         self._decoder = self._make_decoder(task)
         self._simulate(np.ones((p.n_subnets, m), np.bool_))
+        self._auto.follow(self.state.elite, lines, self.state.elite_raster)
 
     # ------------------------------------------------------------------ task handling
     def _check_task(self, task: Task) -> None:
@@ -143,6 +150,7 @@ class ANM:
         lines = encode_input(task.input_points, task.input_bounds, p.levels)
         self.task = task
         self._decoder = self._make_decoder(task)
+        self._forget_outputs()
         if lines.shape != st.input_lines.shape or not np.array_equal(lines, st.input_lines):
             st.input_lines = lines
             t_steps = p.window(lines.shape[0])
@@ -151,6 +159,7 @@ class ANM:
             st.elite_raster = np.zeros((m, t_steps), np.uint8)
             self._simulate(np.ones((s, m), np.bool_))
             self._simulate_elite()
+        self._auto.follow(st.elite, st.input_lines, st.elite_raster)
         if math.isfinite(st.elite_fitness) or st.cycle > 0:
             st.elite_fitness = self._fitness(st.elite_raster, st.mask)
         if record:
@@ -160,17 +169,13 @@ class ANM:
     # ------------------------------------------------------------------ simulation
     def _simulate(self, which: np.ndarray) -> int:
         st = self.state
-        return self._sim(*st.genome.arrays(), which, st.input_lines, *self._rules, st.raster)
+        return self._auto.simulate(st.genome, which, st.input_lines, st.raster)
 
     def _simulate_elite(self) -> None:
         st = self.state
         raster = st.elite_raster[None]
-        simulate_population(
-            *(a[None] for a in st.elite.arrays()),
-            np.ones(raster.shape[:2], np.bool_),
-            st.input_lines,
-            *rule_args(self.params),
-            raster,
+        self._auto.simulate(
+            st.elite[None], np.ones(raster.shape[:2], np.bool_), st.input_lines, raster
         )
 
     # ------------------------------------------------------------------ evaluation
@@ -181,21 +186,43 @@ class ANM:
     def _fitness(self, raster: np.ndarray, mask: np.ndarray) -> float:
         return float(self.task.fitness(self._decoder(raster, mask)))
 
-    def _scores(self, pairs) -> np.ndarray:
-        """Fitness of each (raster, mask). With ``skip_repeats``, an output identical to the
-        elite's is given the elite's known fitness without scoring it again (the fitness is a
-        function of the output alone), so it costs no fitness evaluation."""
+    def _forget_outputs(self) -> None:
+        """The decoded outputs kept between cycles are stale (a new task or decoder)."""
+        self._elite_out = None
+        self._outs = None
+        self._differs_known = False
+        self._all_stale = True
+
+    def _elite_output(self) -> np.ndarray:
+        """The elite's decoded output under the best mask, decoded once per change of either."""
+        if self._elite_out is None:
+            st = self.state
+            self._elite_out = self._decoder(st.elite_raster, st.mask)
+        return self._elite_out
+
+    def _scores(self, rasters: np.ndarray, masks: np.ndarray, differs: np.ndarray):
+        """Fitness of each candidate: ``rasters[i]`` under ``masks[i]`` (one raster or one
+        mask is shared by all; ``differs``: which trains may differ from the elite's, see
+        :func:`~anmrehab.anm.decoder.decode_candidates`). A group unchanged from the elite's (the same enabled spike
+        trains, the same mask bits) takes the elite's decoded output instead of being decoded
+        again. With ``skip_repeats``, an output identical to the elite's is given the elite's
+        known fitness without scoring it again (the fitness is a function of the output
+        alone), so it costs no fitness evaluation."""
         st = self.state
         known = self.params.skip_repeats and math.isfinite(st.elite_fitness)
-        elite = self._decoder(st.elite_raster, st.mask).copy() if known else None
-        fits = []
-        for raster, mask in pairs:
-            seqs = self._decoder(raster, mask)
-            if known and same_output(seqs, elite):
-                fits.append(st.elite_fitness)
-            else:
-                fits.append(float(self.task.fitness(seqs)))
-        return np.array(fits)
+        n = max(rasters.shape[0], masks.shape[0])
+        if self._outs is None or self._outs.shape[0] < n:
+            self._outs = np.empty((n, self._decoder.n_groups, self._decoder.n_out))
+            self._same = np.empty(n, np.bool_)
+        outs, same = self._outs[:n], self._same[:n]
+        self._decoder.candidates(
+            rasters, masks, differs, st.elite_raster, st.mask, self._elite_output(), outs, same
+        )
+        fits = np.empty(n)
+        fitness = self.task.fitness
+        for i in range(n):
+            fits[i] = st.elite_fitness if known and same[i] else float(fitness(outs[i]))
+        return fits
 
     def best_sequences(self) -> np.ndarray:
         """The elite's output sequences (e.g. motor angles) under the best mask."""
@@ -229,44 +256,78 @@ class ANM:
         st, p = self.state, self.params
         n_sub, m = st.raster.shape[:2]
         # I. evaluate every subnet under the best mask
-        fits = self._scores((st.raster[s], st.mask) for s in range(n_sub))
+        differs = self._auto.differs if self._differs_known else _UNKNOWN
+        fits = self._scores(st.raster, st.mask[None], differs)
         b = int(np.argmin(fits))
-        if fits[b] < st.elite_fitness:  # an equal DTW does not replace the elite
+        improved = bool(fits[b] < st.elite_fitness)  # an equal DTW does not replace the elite
+        if improved:
             st.elite = st.genome[b].copy()
             st.elite_raster = st.raster[b].copy()
             st.elite_fitness = float(fits[b])
-        # II. copy the elite (and its spike trains) into every subnet
-        st.genome[:] = st.elite
-        st.raster[:] = st.elite_raster[None]
+            self._elite_out = self._outs[b].copy()
+            self._auto.follow(st.elite, st.input_lines, st.elite_raster)
+        # II. copy the elite (and its spike trains) into every subnet: only the neurons that
+        # differ from it, those mutated in the last cytoskeletal cycle (and, with a new
+        # elite, those it was mutated in); everything the first time
+        if self._touched.shape != (n_sub, m):
+            self._touched = np.zeros((n_sub, m), np.bool_)
+            self._changed = np.zeros((n_sub, m, 4), np.uint64)
+            self._stale = np.ones((n_sub, m), np.bool_)
+            self._classes = [  # copy 0 is not mutated
+                np.array([-1] + [(j + c) % N_CLASSES for j in range(1, n_sub)], np.int64)
+                for c in range(N_CLASSES)
+            ]
+        elif self._all_stale:
+            self._stale[:] = True
+        else:
+            np.copyto(self._stale, self._touched)
+            if improved:
+                self._stale |= self._touched[b]
+        self._all_stale = False
         # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4
-        classes = np.array([-1] + [(j + st.cycle) % N_CLASSES for j in range(1, n_sub)], np.int64)
+        classes = self._classes[st.cycle % N_CLASSES]
         uniforms = st.rng.random((n_sub, m, UNIFORMS_PER_NEURON))
-        touched = np.zeros((n_sub, m), np.bool_)
-        g = st.genome
-        mutate_population(
+        touched = self._touched
+        touched[:] = False
+        g, e = st.genome, st.elite
+        breed(
             g.ctype,
             g.map_h,
             g.map_v,
             g.readin,
             g.readout,
+            e.ctype,
+            e.map_h,
+            e.map_v,
+            e.readin,
+            e.readout,
+            self._stale,
             classes,
             uniforms,
             p.p_neuron_mutation,
             p.n_lines,
             touched,
+            self._changed,
         )
         if not self.use_cache:  # re-simulate everyone: slower, and the same result
             touched[:] = True
-        self._simulate(touched)
+        self._auto.offspring(
+            g, touched, self._changed, self._stale, e, st.elite_raster, st.input_lines, st.raster
+        )
+        self._differs_known = self._auto.differs.shape == touched.shape
 
     def _reference_cycle(self) -> None:
         st, p = self.state, self.params
         # I. evaluate each high-level neuron's mask on the elite (its trains are cached)
-        fits = self._scores((st.elite_raster, mk) for mk in st.masks)
+        m = st.elite_raster.shape[0]
+        if self._elite_trains.shape != (1, m):
+            self._elite_trains = np.zeros((1, m), np.bool_)  # the candidates' trains: the elite's
+        fits = self._scores(st.elite_raster[None], st.masks, self._elite_trains)
         b = int(np.argmin(fits))
         if fits[b] < st.elite_fitness:
             st.mask = st.masks[b].copy()
             st.elite_fitness = float(fits[b])
+            self._elite_out = self._outs[b].copy()
         # II + III. copy the best mask to every high-level neuron and mutate all but one
         mutate_masks(st.masks, st.mask, p.p_mask_flip, st.rng)
 

@@ -19,21 +19,37 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["N_CLASSES", "UNIFORMS_PER_NEURON", "mutate_masks", "mutate_population"]
+__all__ = [
+    "N_CLASSES",
+    "UNIFORMS_PER_NEURON",
+    "apply_mask_flips",
+    "breed",
+    "mask_draws",
+    "mutate_masks",
+    "mutate_offspring",
+    "mutate_population",
+]
 
 N_CLASSES = 4
 CLASS_NAMES = ("MAP", "component type", "readin enzyme", "readout enzyme")
 UNIFORMS_PER_NEURON = 5  # [decide, a, b, c, spare]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _pick(u, n):
     i = int(u * n)
     return n - 1 if i >= n else i
 
 
-@njit(cache=True, nogil=True)
+#: What a mutation changed (:func:`_mutate_neuron`'s first result).
+NOTHING, MAP_H, MAP_V, TYPE, READIN, READOUT = -1, 0, 1, 2, 3, 4
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_lines):
+    """Mutate one neuron in class ``cls``; return what changed, ``(what, site, site)``:
+    a MAP edge's site (``MAP_H``: to its right, ``MAP_V``: below it), a site's type, or a
+    readin or readout enzyme (the site it left and the site it reached; −1 for none)."""
     g = ctype.shape[0]
     ns = g * g
     if cls == 0:  # MAP: toggle one edge
@@ -41,8 +57,9 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
         r, c = s // g, s % g
         if u1 < 0.5:
             map_h[r, c] = not map_h[r, c]
-        else:
-            map_v[r, c] = not map_v[r, c]
+            return MAP_H, s, -1
+        map_v[r, c] = not map_v[r, c]
+        return MAP_V, s, -1
     elif cls == 1:  # component type: a different type; enzyme sites are never emptied
         s = _pick(u1, ns)
         r, c = s // g, s % g
@@ -54,6 +71,7 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
         if k >= cur:
             k += 1
         ctype[r, c] = k
+        return TYPE, s, -1
     elif cls == 2:  # readin: move or rebind one enzyme
         ct, ri = ctype.reshape(ns), readin.reshape(ns)  # flat views of the grid
         n_enz = 0
@@ -61,7 +79,7 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             if ri[s] >= 0:
                 n_enz += 1
         if n_enz == 0:
-            return
+            return NOTHING, -1, -1
         e = _pick(u1, n_enz)
         src = -1
         for s in range(ns):
@@ -76,14 +94,14 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
                 if ct[s] != 0 and ri[s] < 0:
                     n_c += 1
             if n_c == 0:
-                return
+                return NOTHING, -1, -1
             k = _pick(u3, n_c)
             for s in range(ns):
                 if ct[s] != 0 and ri[s] < 0:
                     if k == 0:
                         ri[s] = ri[src]
                         ri[src] = -1
-                        break
+                        return READIN, src, s
                     k -= 1
         elif n_lines > 1:  # rebind to another input line
             cur = ri[src]
@@ -91,6 +109,8 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             if nl >= cur:
                 nl += 1
             ri[src] = nl
+            return READIN, src, -1
+        return NOTHING, -1, -1
     else:  # readout: move one enzyme
         ct, ro = ctype.reshape(ns), readout.reshape(ns)  # flat views of the grid
         n_enz = 0
@@ -98,7 +118,7 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             if ro[s]:
                 n_enz += 1
         if n_enz == 0:
-            return
+            return NOTHING, -1, -1
         e = _pick(u1, n_enz)
         src = -1
         for s in range(ns):
@@ -112,26 +132,38 @@ def _mutate_neuron(ctype, map_h, map_v, readin, readout, cls, u1, u2, u3, n_line
             if ct[s] != 0 and not ro[s]:
                 n_c += 1
         if n_c == 0:
-            return
+            return NOTHING, -1, -1
         k = _pick(u2, n_c)
         for s in range(ns):
             if ct[s] != 0 and not ro[s]:
                 if k == 0:
                     ro[s] = True
                     ro[src] = False
-                    break
+                    return READOUT, src, s
                 k -= 1
+        return NOTHING, -1, -1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _site_word(s, g):
+    return np.uint64(1) << np.uint64(s) if 0 <= s < 64 and g * g <= 64 else np.uint64(0)
 
 
 @njit(cache=True, nogil=True)
-def mutate_population(
-    ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched
+def mutate_offspring(
+    ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched, changed
 ):
     """Mutate subnet s in class ``classes[s]`` (−1: leave it alone); mark ``touched``.
 
     ``uniforms`` is (S, M, UNIFORMS_PER_NEURON); each neuron is mutated with ``p_neuron``.
+    ``changed`` (S, M, 4) uint64, unless it has no rows, receives for grids of at most 64
+    sites the words of the sites whose type, MAP edges (both ends), readout or readin enzyme
+    the mutation changed (:func:`anmrehab.anm.incremental.changed_sites` finds the same from
+    the two genomes; a test holds them equal).
     """
     n_sub, n_neu = touched.shape
+    report = changed.shape[0] > 0
+    g = ctype.shape[2]
     for s in range(n_sub):
         cls = classes[s]
         if cls < 0:
@@ -141,7 +173,7 @@ def mutate_population(
             if u[0] >= p_neuron:
                 continue
             touched[s, n] = True
-            _mutate_neuron(
+            what, a, b = _mutate_neuron(
                 ctype[s, n],
                 map_h[s, n],
                 map_v[s, n],
@@ -153,6 +185,126 @@ def mutate_population(
                 u[3],
                 n_lines,
             )
+            if not report:
+                continue
+            w = changed[s, n]
+            for i in range(4):
+                w[i] = 0
+            if what == MAP_H or what == MAP_V:
+                r, c = a // g, a % g
+                other = r * g + (c + 1) % g if what == MAP_H else ((r + 1) % g) * g + c
+                w[1] = _site_word(a, g) | _site_word(other, g)
+            elif what == TYPE:
+                w[0] = _site_word(a, g)
+            elif what == READOUT:
+                w[2] = _site_word(a, g) | _site_word(b, g)
+            elif what == READIN:
+                w[3] = _site_word(a, g) | _site_word(b, g)
+
+
+@njit(cache=True, nogil=True)
+def mutate_population(
+    ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched
+):
+    """:func:`mutate_offspring` without the report of the changed sites."""
+    mutate_offspring(
+        ctype,
+        map_h,
+        map_v,
+        readin,
+        readout,
+        classes,
+        uniforms,
+        p_neuron,
+        n_lines,
+        touched,
+        np.zeros((0, 0, 4), np.uint64),
+    )
+
+
+@njit(cache=True, nogil=True)
+def _copy_rows(dst, src, stale):
+    """``dst[s, n] = src[n]`` where ``stale[s, n]``, on flat rows of sites (numba's copy
+    of a small sub-array is slower than this loop)."""
+    n_sub, n_neu = stale.shape
+    ns = dst.shape[2] * dst.shape[3]
+    d = dst.reshape(n_sub * n_neu, ns)
+    e = src.reshape(n_neu, ns)
+    for s in range(n_sub):
+        for n in range(n_neu):
+            if stale[s, n]:
+                row = s * n_neu + n
+                for i in range(ns):
+                    d[row, i] = e[n, i]
+
+
+@njit(cache=True, nogil=True)
+def breed(
+    ctype,
+    map_h,
+    map_v,
+    readin,
+    readout,
+    e_ctype,
+    e_map_h,
+    e_map_v,
+    e_readin,
+    e_readout,
+    stale,
+    classes,
+    uniforms,
+    p_neuron,
+    n_lines,
+    touched,
+    changed,
+):
+    """A cycle's copies: every subnet a copy of the elite (arrays ``e_*``, (M, G, G)),
+    then mutated as by :func:`mutate_offspring`. Only the neurons with ``stale[s, n]`` are
+    copied: the others must equal the elite's already (the same result as copying all)."""
+    _copy_rows(ctype, e_ctype, stale)
+    _copy_rows(map_h, e_map_h, stale)
+    _copy_rows(map_v, e_map_v, stale)
+    _copy_rows(readin, e_readin, stale)
+    _copy_rows(readout, e_readout, stale)
+    mutate_offspring(
+        ctype,
+        map_h,
+        map_v,
+        readin,
+        readout,
+        classes,
+        uniforms,
+        p_neuron,
+        n_lines,
+        touched,
+        changed,
+    )
+
+
+def mask_draws(h: int, m: int, p_flip: float, rng: np.random.Generator):
+    """The random numbers one mask mutation draws: each bit of the ``h`` × ``m`` masks flips
+    with ``p_flip``, and one bit per row (``forced``) flips if none of the row's would."""
+    flips = rng.random((h, m)) < p_flip
+    forced = rng.integers(0, m, size=h)
+    return flips, forced
+
+
+@njit(cache=True, nogil=True)
+def apply_mask_flips(masks, best, flips, forced):
+    """Copy ``best`` into every row of ``masks`` and flip rows 1.. by ``flips`` (at least
+    ``forced`` in a row with no flip); the kernel of :func:`mutate_masks`."""
+    h, m = masks.shape
+    for i in range(h):
+        for j in range(m):
+            masks[i, j] = best[j]
+    for i in range(1, h):
+        some = False
+        for j in range(m):
+            some |= flips[i, j]
+        if not some:
+            flips[i, forced[i]] = True
+        for j in range(m):
+            masks[i, j] ^= flips[i, j]
 
 
 def mutate_masks(
@@ -160,13 +312,10 @@ def mutate_masks(
 ) -> None:
     """Copy ``best`` into every row of ``masks``; flip bits in rows 1.. (at least one each).
 
-    Row 0 stays an unmutated copy of the best mask, so the best is never lost.
+    Row 0 stays an unmutated copy of the best mask, so the best is never lost. The draws are
+    :func:`mask_draws`'; :func:`anmrehab.anm.mutation_reference.mutate_masks_reference` is
+    the readable twin.
     """
     h, m = masks.shape
-    masks[:] = best[None, :]
-    flips = rng.random((h, m)) < p_flip
-    forced = rng.integers(0, m, size=h)
-    for i in range(1, h):
-        if not flips[i].any():
-            flips[i, forced[i]] = True
-        masks[i] ^= flips[i]
+    flips, forced = mask_draws(h, m, p_flip, rng)
+    apply_mask_flips(masks, best, flips, forced)

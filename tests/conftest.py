@@ -84,9 +84,9 @@ SLOW = (
     "tests/hostile/test_completes.py::test_a_plan_is_written_whole",
     "tests/hostile/test_completes.py::test_a_trimmed_trial_is_noted_in_plan_md",
     "tests/report/test_reports_browser.py",  # Chromium
-    "tests/rehab/test_plan_browser.py",
-    "tests/rehab/test_plan.py",  # whole plans, learned
-    "tests/rehab/test_robot_stage.py::test_a_stage_outside_the_patients_range_is_refused",
+    "tests/plan/test_plan_browser.py",
+    "tests/plan/test_plan.py",  # whole plans, learned
+    "tests/plan/test_robot_stage.py::test_a_stage_outside_the_patients_range_is_refused",
     "tests/test_parallel.py::test_serial_processes_and_dask_give_identical_tables",
     "tests/experiments/test_toronto.py::test_smoke_writes_every_table_labelled_synthetic",
     "tests/experiments/test_cli.py::test_smoke_writes_every_file",

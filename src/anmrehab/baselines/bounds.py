@@ -29,6 +29,7 @@ from anmrehab.baselines.base import (
     is_cartesian,
     register,
     target_of,
+    unwrap,
 )
 from anmrehab.metrics import best_constant, dtw3
 
@@ -39,7 +40,7 @@ def score_trajectory(ev: Evaluator, points: np.ndarray) -> tuple[float, np.ndarr
     """Charge one evaluation for ``points`` as the learned trajectory; return (DTW, sequences)."""
     pts = np.ascontiguousarray(np.asarray(points, dtype=np.float64))
     if is_cartesian(ev) and pts.shape[0] == int(ev.n_out):
-        seqs = np.ascontiguousarray(pts.T)
+        seqs = unwrap(ev).sequences_for(pts)  # the points, within the task's output range
         return ev.fitness(seqs), seqs
     return ev.score(dtw3(pts, target_of(ev))), None
 

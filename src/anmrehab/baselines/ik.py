@@ -142,8 +142,8 @@ class InverseKinematics:
         bounds = np.asarray(ev.output_bounds, float)
         with Timer() as timer:
             if is_cartesian(ev):
-                seqs = np.clip(target, bounds[:, 0], bounds[:, 1]).T
-                resid = np.linalg.norm(target - seqs.T, axis=1)
+                seqs = unwrap(ev).sequences_for(target)  # clipped into the output range
+                resid = np.linalg.norm(target - unwrap(ev).output(seqs), axis=1)
             elif _is_arm(ev):
                 seqs, resid = solve_arm(
                     target,

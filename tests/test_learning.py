@@ -288,3 +288,55 @@ def test_set_reads_an_optional_field_and_none():
     assert _parse_sets(("reference_block=8",), unset).reference_block == 8
     p = _parse_sets(("skip_repeats=0", "decode=index", "p_neuron_mutation=0.4"), base)
     assert (p.skip_repeats, p.decode, p.p_neuron_mutation) == (False, "index", 0.4)
+
+
+def test_output_range_is_recorded_and_kept_on_resume(tmp_path, files):
+    inp, tgt = files
+    main(
+        [
+            "learn",
+            "--input",
+            str(inp),
+            "--target",
+            str(tgt),
+            "--task",
+            "cartesian",
+            "--output-range",
+            "residual:0.2",
+            "--cycles",
+            "6",
+            "--out",
+            str(tmp_path / "r"),
+            "--no-plot",
+            *[a for k, v in PARAMS.items() for a in ("--set", f"{k}={v}")],
+        ]
+    )
+    meta = json.loads((tmp_path / "r" / "run.json").read_text())
+    assert meta["output_range"] == "residual:0.2"
+    learned = np.loadtxt(tmp_path / "r" / "learned.csv", delimiter=",", skiprows=1)[:, 1:]
+    assert np.all(np.abs(learned - np.loadtxt(inp, delimiter=",", skiprows=1)) <= 0.2 + 1e-9)
+    done = resume_run(tmp_path / "r", cycles=9, plot=False)
+    assert done.status == "done" and done.cycles == 9
+    # an "around" box is recorded resolved: a resume gets the very same box
+    res = learn_run(
+        inp,
+        tgt,
+        kind="cartesian",
+        cycles=3,
+        seed=1,
+        out=tmp_path / "a",
+        params=_params(),
+        plot=False,
+        output_range="around:0.5",
+    )
+    rec = json.loads((res.out / "run.json").read_text())["output_range"]
+    assert rec.startswith("box:")
+
+
+def test_an_arm_run_refuses_an_output_range(tmp_path, files, capsys):
+    inp, tgt = files
+    args = ["learn", "--input", str(inp), "--target", str(tgt), "--output-range", "around"]
+    with pytest.raises(SystemExit) as exc:
+        main([*args, "--cycles", "2", "--out", str(tmp_path / "r"), "--no-plot"])
+    assert exc.value.code == 2
+    assert "Cartesian tasks only" in capsys.readouterr().err

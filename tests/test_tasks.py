@@ -72,10 +72,18 @@ DATASET = np.array([[-1.0, -1.0, -1.0], [1.0, 1.0, 1.0]])
 
 
 def test_output_range_short_forms_round_trip():
-    for text in ("bounds", "box:-0.1,-0.2,-0.3,0.1,0.2,0.3", "around:0.25", "residual:0.1"):
+    for text in (
+        "bounds",
+        "box:-0.1,-0.2,-0.3,0.1,0.2,0.3",
+        "around:0.25",
+        "residual:0.1",
+        "residual:0.1,0.2,0.05",
+    ):
         r = OutputRange.parse(text)
         assert str(r) == text
         assert OutputRange.from_dict(r.to_dict()) == r
+    exact = OutputRange("around").resolve([np.random.default_rng(1).random((5, 3)) / 3])
+    assert OutputRange.parse(str(exact)) == exact  # every digit kept
     assert OutputRange.parse("around") == OutputRange("around", margin=0.1)
     assert OutputRange.parse(None) == OutputRange()
     assert OutputRange.parse("residual:0.1,0.2,0.05").radius == (0.1, 0.2, 0.05)

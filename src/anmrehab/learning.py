@@ -197,8 +197,12 @@ def learn_run(
     plot: bool = True,
     max_rows: int | None = None,
     force: bool = False,
+    output_range: str | None = None,
 ) -> RunResult:
     """Learn ``target`` from ``input`` for ``cycles`` cycles and write the run folder ``out``.
+
+    ``output_range`` (a Cartesian task's :class:`~anmrehab.tasks.OutputRange`, short form, e.g.
+    ``"residual:0.05"``) is recorded resolved, so that a resumed run has the same range.
 
     With ``init`` (a checkpoint path) the learner starts from that saved state on this task:
     transfer learning. ``progress(cycle, total, best_dtw, cycles_per_second)`` is called after
@@ -216,7 +220,7 @@ def learn_run(
         )
     inp = read_csv(input_path, max_rows=max_rows)
     tgt = read_csv(target_path, max_rows=max_rows)
-    task = make_task(kind, inp, tgt, name=Path(target_path).stem)
+    task = make_task(kind, inp, tgt, name=Path(target_path).stem, output_range=output_range)
     if init is not None:
         stored = _init_params(init, kind, task)
         check_fits(stored, task)
@@ -229,6 +233,7 @@ def learn_run(
         "anmrehab_version": __version__,
         "status": "running",
         "task": kind,
+        "output_range": str(getattr(task, "output_range", "bounds")),
         "title": f"{kind} task: {Path(input_path).name} → {Path(target_path).name}",
         "input": str(Path(input_path).resolve()),
         "target": str(Path(target_path).resolve()),
@@ -281,7 +286,14 @@ def resume_run(
         meta["cycles"] = int(cycles)
     inp = read_csv(meta["input"], max_rows=max_rows)
     tgt = read_csv(meta["target"], max_rows=max_rows)
-    task = make_task(meta["task"], inp, tgt, name=Path(meta["target"]).stem, warn=False)
+    task = make_task(
+        meta["task"],
+        inp,
+        tgt,
+        name=Path(meta["target"]).stem,
+        warn=False,
+        output_range=meta.get("output_range"),  # absent: written before ranges existed
+    )
     params = ANMParams.from_dict(meta["params"])
     check_fits(params, task)
     anm = ANM.load(out / CHECKPOINT, task, params)

@@ -183,13 +183,14 @@ class OutputRange:
 
     def __str__(self) -> str:
         if self.kind == "box":
-            return "box:" + ",".join(f"{v:.6g}" for row in self.box for v in row)
+            # every digit: a box read back from its short form is the same box
+            return "box:" + ",".join(repr(v) for row in self.box for v in row)
         if self.kind == "around":
-            return f"around:{self.margin:g}"
+            return f"around:{self.margin!r}"
         if self.kind == "residual":
             if len(set(self.radius)) == 1:
-                return f"residual:{self.radius[0]:g}"
-            return "residual:" + ",".join(f"{v:g}" for v in self.radius)
+                return f"residual:{self.radius[0]!r}"
+            return "residual:" + ",".join(repr(v) for v in self.radius)
         return "bounds"
 
     def to_dict(self) -> dict:

@@ -33,6 +33,15 @@ NEEDED = "Required, unless --resume."
     help="arm: outputs are motor angles (Eq. 1) through the arm's "
     "kinematics; cartesian: outputs are x, y, z (Eq. 2).",
 )
+@click.option(
+    "--output-range",
+    "output_range",
+    metavar="RANGE",
+    default=None,
+    help="Cartesian task only: where the outputs may lie. bounds (a box around input and "
+    "target, 10 %% margin; the default), box:LX,LY,LZ,HX,HY,HZ (metres), around:MARGIN, or "
+    "residual:R (the input plus a residual within ±R m). See docs/model.md §5.",
+)
 @click.option("--cycles", type=click.IntRange(min=1), default=600, show_default=True)
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
 @click.option(

@@ -80,7 +80,19 @@ def _summary(res) -> str:
 
 
 def learn(
-    input_path, target_path, kind, cycles, seed, out, init, resume, sets, max_rows, no_plot, force
+    input_path,
+    target_path,
+    kind,
+    output_range,
+    cycles,
+    seed,
+    out,
+    init,
+    resume,
+    sets,
+    max_rows,
+    no_plot,
+    force,
 ) -> None:
     ctx = click.get_current_context()
     cycles_given = ctx.get_parameter_source("cycles") == click.core.ParameterSource.COMMANDLINE
@@ -141,6 +153,7 @@ def learn(
                 plot=not no_plot,
                 max_rows=max_rows,
                 force=force,
+                output_range=output_range,
             )
     if res.status == "interrupted":
         click.echo(

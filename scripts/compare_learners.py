@@ -336,24 +336,19 @@ def task_range(suite: str, key: str, text: str):
     spec, plus, flag = text.partition("+")
     if plus and flag != "in":
         raise SystemExit(f"--range {text!r}: the only suffix is +in")
-    if spec == "class":
-        box = cs.classes[key] if cs.classes[key] is not None else cs.bounds
-        rng_ = OutputRange("box", box=(tuple(box[0]), tuple(box[1])))
-    elif spec == "subject":
-        box = cs.subjects[key]
-        rng_ = (
-            OutputRange("around").resolve([inp, tgt])
-            if box is None
-            else OutputRange("box", box=(tuple(box[0]), tuple(box[1])))
-        )
+    named = {"class": cs.classes[key], "subject": cs.subjects[key]}
+    if spec in named:
+        box = named[spec]
+        if box is None:  # no classes in this suite: the suite's box; no subjects: around
+            box = (
+                cs.bounds
+                if spec == "class"
+                else np.array(OutputRange().parse("around").resolve([inp, tgt]).box)
+            )
+        rng_ = OutputRange("box", box=(tuple(box[0]), tuple(box[1])), input_box=bool(plus))
     else:
-        rng_ = OutputRange.parse(spec).resolve([inp, tgt])
-    bounds = cs.bounds
-    if flag == "in":
-        if rng_.kind != "box":
-            raise SystemExit(f"--range {text!r}: +in needs a box (not a residual)")
-        bounds = np.array(rng_.box)
-    return bounds, rng_
+        rng_ = OutputRange.parse(text).resolve([inp, tgt])
+    return cs.bounds, rng_
 
 
 def make_task(suite: str, key: str, seed: int, out_range: str = "bounds"):

@@ -78,6 +78,8 @@ def test_output_range_short_forms_round_trip():
         "around:0.25",
         "residual:0.1",
         "residual:0.1,0.2,0.05",
+        "around:0.2+in",
+        "box:-0.1,-0.2,-0.3,0.1,0.2,0.3+in",
     ):
         r = OutputRange.parse(text)
         assert str(r) == text
@@ -100,6 +102,8 @@ def test_output_range_short_forms_round_trip():
         ("residual:a", "residual:R"),
         ("around:-1", "margin must be ≥ 0"),
         ("bounds:3", "write it as bounds"),
+        ("residual:0.1+in", "only a box or an around"),
+        ("bounds+in", "only a box or an around"),
     ],
 )
 def test_bad_output_ranges_say_what_to_write(text, match):
@@ -186,3 +190,13 @@ def test_an_arm_task_takes_no_other_range():
     tr = world_trajectory(("swing",))
     with pytest.raises(OptionError, match="Cartesian tasks only"):
         make_task("arm", tr, tr, output_range="around")
+
+
+def test_plus_in_normalises_the_input_with_the_output_box():
+    inp, tgt = _pair()
+    task = make_task("cartesian", inp, tgt, bounds=DATASET, output_range="around+in")
+    np.testing.assert_array_equal(task.input_bounds, task.output_bounds.T)
+    assert task.output_range.input_box and task.output_range.kind == "box"
+    plain = make_task("cartesian", inp, tgt, bounds=DATASET, output_range="around")
+    np.testing.assert_array_equal(plain.input_bounds, DATASET)
+    np.testing.assert_array_equal(plain.output_bounds, task.output_bounds)

@@ -34,7 +34,10 @@ Decoding (``decode="time"`` only):
   (L = Δ_in + tail_steps − 1 is today's decoding.)
 - ``cells``: ``nearest`` (today: a value counts in the cell of its nearest knot) or ``hat``:
   a value at knot position x counts in cells ⌊x⌋ and ⌊x⌋ + 1 with weights 1 − frac(x) and
-  frac(x), and a control is its cell's weighted mean.
+  frac(x), and a control is its cell's weighted mean; or ``cover``: an interval holds its
+  value over the Δt + 1 steps [first spike, second spike + 1), and a control is the mean of
+  the values over its nearest-knot region (the first and last regions open-ended), weighted
+  by how long each holds there (sample and hold).
 - ``trains``: ``merged`` (today: intervals of the group's merged spikes) or ``neuron``: the
   intervals of each enabled neuron's own train.
 
@@ -101,8 +104,8 @@ class Proto:
         for c in str(self.counts).split("/"):
             if c != "p" and not (c.isdigit() and int(c) >= 1):
                 raise OptionError(f"xanm: counts entries are 'p' or an integer ≥ 1, got {c!r}")
-        if self.cells not in ("nearest", "hat"):
-            raise OptionError(f"xanm: cells is 'nearest' or 'hat', got {self.cells!r}")
+        if self.cells not in ("nearest", "hat", "cover"):
+            raise OptionError(f"xanm: cells is 'nearest', 'hat' or 'cover', got {self.cells!r}")
         if self.rebind not in ("any", "near"):
             raise OptionError(f"xanm: rebind is 'any' or 'near', got {self.rebind!r}")
         if self.trains not in ("merged", "neuron"):
@@ -125,7 +128,9 @@ class Proto:
 
 # ----------------------------------------------------------------------------- decoding
 @njit(cache=True, nogil=True)
-def _decode_x(raster, mask, per_group, consts, span, hat, per_neuron, silent_rest, weights, out):
+def _decode_x(
+    raster, mask, per_group, consts, span, hat, per_neuron, silent_rest, weights, out, cover
+):
     """Time-aligned decoding with the prototype options; ``consts`` = (delta_max, scale,
     gain, offset), ``per_group`` rows = (coef_a, coef_b, rest)."""
     n_neurons, n_steps = raster.shape
@@ -169,7 +174,26 @@ def _decode_x(raster, mask, per_group, consts, span, hat, per_neuron, silent_res
                             x = 1.0
                         v = a * (scale / (1.0 + np.exp(-gain * (x - 0.5) * 2.0)) + offset) + b
                         mid2 = t + prev
-                        if hat:
+                        if cover:
+                            # the interval holds its value over [prev, t + 1) (Δt + 1 steps);
+                            # cell c is the nearest-knot region of knot c, clipped to [0, span]
+                            w_cell = span / (k - 1)
+                            lo_t, hi_t = float(prev), float(t + 1)
+                            c0 = int(max(lo_t / w_cell - 0.5, 0.0))
+                            for c in range(c0, k):
+                                a0 = (c - 0.5) * w_cell
+                                a1 = (c + 0.5) * w_cell
+                                if c == 0:
+                                    a0 = -1e300
+                                if c == k - 1:
+                                    a1 = 1e300
+                                if a0 >= hi_t:
+                                    break
+                                ov = min(hi_t, a1) - max(lo_t, a0)
+                                if ov > 0:
+                                    sums[c] += v * ov
+                                    counts[c] += ov
+                        elif hat:
                             pos = mid2 * (k - 1) / (2.0 * span)
                             if pos >= k - 1:
                                 sums[k - 1] += v
@@ -240,6 +264,7 @@ class XDecoder:
         else:
             self.span = max((int(n_in) - 1) * params.delta_in + proto.lag, 1)
         self.hat = proto.cells == "hat"
+        self.cover = proto.cells == "cover"
         self.per_neuron = proto.trains == "neuron"
         self.silent_rest = params.silent == "rest"
         self.weights = np.ascontiguousarray(control_weights(params, self.n_out))
@@ -258,6 +283,7 @@ class XDecoder:
             self.silent_rest,
             self.weights,
             out,
+            self.cover,
         )
         return out
 

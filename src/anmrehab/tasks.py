@@ -68,8 +68,8 @@ def _bounds(b, name: str) -> np.ndarray:
 OUTPUT_RANGES = ("bounds", "box", "around", "residual")
 _FORMS = {
     "bounds": "bounds",
-    "box": "box:LX,LY,LZ,HX,HY,HZ",
-    "around": "around or around:MARGIN",
+    "box": "box:LX,LY,LZ,HX,HY,HZ (+in to normalise the input with it too)",
+    "around": "around or around:MARGIN (+in to normalise the input with it too)",
     "residual": "residual:R or residual:RX,RY,RZ",
 }
 
@@ -99,6 +99,10 @@ class OutputRange:
       value, or one per axis). Give the radius. A silent output group then outputs the input
       itself, and a target farther than ``radius`` from the input cannot be reached.
 
+    With ``input_box`` (short form: a ``+in`` suffix, e.g. ``around+in``) a ``"box"`` or an
+    ``"around"`` also normalises the input (docs/model.md §4) in place of ``bounds``, so that the
+    input's levels are spent on the same box.
+
     ``"bounds"``, ``"box"`` and ``"residual"`` are the same for every task of a chain when their
     values are; an ``"around"`` differs from task to task until it is resolved.
     """
@@ -108,6 +112,7 @@ class OutputRange:
     margin: float = 0.1
     min_span: float = 0.01
     radius: tuple[float, float, float] | None = None
+    input_box: bool = False
 
     def __post_init__(self):
         if self.kind not in OUTPUT_RANGES:
@@ -148,17 +153,26 @@ class OutputRange:
             object.__setattr__(self, "radius", tuple(float(v) for v in r))
         elif self.radius is not None:
             raise OptionError(f"output range {self.kind!r} takes no radius (only 'residual' does)")
+        if self.input_box and self.kind not in ("box", "around"):
+            raise OptionError(
+                f"output range {self.kind!r}: only a box or an around can also normalise the "
+                f"input (+in)"
+            )
 
     @classmethod
     def parse(cls, text: str | OutputRange | None) -> OutputRange:
         """A range from its short form: ``bounds``, ``box:LX,LY,LZ,HX,HY,HZ``, ``around`` or
-        ``around:MARGIN``, ``residual:R`` or ``residual:RX,RY,RZ`` (metres). ``None`` and a
-        range are returned as they are (None: ``bounds``)."""
+        ``around:MARGIN``, ``residual:R`` or ``residual:RX,RY,RZ`` (metres); a box or an around
+        may end in ``+in``. ``None`` and a range are returned as they are (None: ``bounds``)."""
         if text is None:
             return cls()
         if isinstance(text, OutputRange):
             return text
-        kind, _, rest = str(text).strip().partition(":")
+        body = str(text).strip()
+        input_box = body.endswith("+in")
+        if input_box:
+            body = body[: -len("+in")]
+        kind, _, rest = body.partition(":")
         if kind not in OUTPUT_RANGES:
             cls(kind)  # the unknown-kind error, with a hint
         try:
@@ -174,14 +188,20 @@ class OutputRange:
         if not shape_ok:
             raise OptionError(f"output range {text!r}: write it as {_FORMS[kind]}")
         if kind == "box":
-            return cls("box", box=(tuple(values[:3]), tuple(values[3:])))
+            return cls("box", box=(tuple(values[:3]), tuple(values[3:])), input_box=input_box)
         if kind == "around":
-            return cls("around", margin=values[0]) if values else cls("around")
+            margin = values[0] if values else 0.1
+            return cls("around", margin=margin, input_box=input_box)
+        if input_box:
+            cls(kind, input_box=True, radius=1.0 if kind == "residual" else None)  # the error
         if kind == "residual":
             return cls("residual", radius=tuple(values) if len(values) == 3 else values[0])
         return cls()
 
     def __str__(self) -> str:
+        return self._short() + ("+in" if self.input_box else "")
+
+    def _short(self) -> str:
         if self.kind == "box":
             # every digit: a box read back from its short form is the same box
             return "box:" + ",".join(repr(v) for row in self.box for v in row)
@@ -201,6 +221,7 @@ class OutputRange:
             "margin": self.margin,
             "min_span": self.min_span,
             "radius": None if self.radius is None else list(self.radius),
+            "input_box": self.input_box,
         }
 
     @classmethod
@@ -212,6 +233,7 @@ class OutputRange:
             margin=float(d.get("margin", 0.1)),
             min_span=float(d.get("min_span", 0.01)),
             radius=None if radius is None else tuple(radius),
+            input_box=bool(d.get("input_box", False)),
         )
 
     def resolve(self, trajectories) -> OutputRange:
@@ -234,7 +256,7 @@ class OutputRange:
                 f"large to work with (their spread overflows float64); rescale them, e.g. to "
                 f"metres"
             )
-        return OutputRange("box", box=(tuple(lo), tuple(hi)))
+        return OutputRange("box", box=(tuple(lo), tuple(hi)), input_box=self.input_box)
 
 
 def resample(points, n: int) -> np.ndarray:
@@ -299,6 +321,8 @@ class CartesianTask(_TargetMixin):
         self.output_range = OutputRange.parse(self.output_range).resolve([self.input, self.target])
         self.input_points = self.input
         self.input_bounds = self.bounds
+        if self.output_range.input_box:
+            self.input_bounds = np.asarray(self.output_range.box, dtype=np.float64)
         self.n_out = self.target.shape[0]
         kind = self.output_range.kind
         #: What the sequences are added to: the resampled input for a residual, else None.

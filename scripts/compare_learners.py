@@ -312,7 +312,7 @@ CARTESIAN = {
 
 def suite_tasks(suite: str) -> list[str]:
     """The task keys of a suite (the same for every seed)."""
-    from anmrehab.experiments import world
+    from anmrehab.experiments.world import movements as world
 
     if suite == "world":
         return world.combos()
@@ -353,7 +353,7 @@ def task_range(suite: str, key: str, text: str):
 
 def make_task(suite: str, key: str, seed: int, out_range: str = "bounds"):
     from anmrehab.arm import movements
-    from anmrehab.experiments import world
+    from anmrehab.experiments.world import movements as world
     from anmrehab.tasks import ArmTask, CartesianTask
 
     if suite == "world":

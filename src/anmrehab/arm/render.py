@@ -5,7 +5,7 @@ joints and geometry) in a scene with a floor, a sky, a light and a head for orie
 renders without a display: on Linux with no ``DISPLAY`` it uses EGL (``MUJOCO_GL=egl``; with
 Debian's software Mesa a 400×300 frame takes a few tens of milliseconds), falling back to
 OSMesa; ``MUJOCO_GL`` set by the user is respected. :func:`render_frames` returns RGB arrays;
-turning them into GIFs is :mod:`anmrehab.report.plan_figures`' job.
+turning them into GIFs is :mod:`anmrehab.plan.views.figures`' job.
 """
 
 from __future__ import annotations
@@ -28,6 +28,10 @@ __all__ = ["CAMERA", "ArmRenderer", "RenderError", "render_model_xml"]
 CAMERA = {"lookat": (0.15, -0.25, -0.22), "distance": 1.45, "azimuth": 120.0, "elevation": -12.0}
 _PATH_RGBA = (0.15, 0.35, 0.85, 0.9)
 _TRAIL_RGBA = (0.9, 0.3, 0.1, 1.0)
+
+
+#: The most beads a fingertip's trail draws (every n-th frame's position, and the current).
+MAX_TRAIL = 60
 
 
 class RenderError(AnmRehabError, RuntimeError):
@@ -158,7 +162,9 @@ class ArmRenderer:
         """One frame per row of ``angles_deg`` (F, 7); ``fingertip`` (F, 3), if given, leaves
         a trail of where the fingertip has been."""
         out = []
+        tips = None if fingertip is None else np.asarray(fingertip)
+        step = 1 if tips is None else max(1, tips.shape[0] // MAX_TRAIL)
         for k, q in enumerate(np.asarray(angles_deg)):
-            trail = None if fingertip is None else np.asarray(fingertip)[: k + 1]
+            trail = None if tips is None else np.vstack([tips[: k + 1 : step], tips[k]])
             out.append(self.frame(q, path=path, trail=trail))
         return out

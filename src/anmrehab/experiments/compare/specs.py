@@ -17,17 +17,12 @@ from __future__ import annotations
 
 import json
 
-from anmrehab.experiments import world
-from anmrehab.experiments.compare.common import (
-    BOUNDS,
-    K_INTERMEDIATE,
-    LEARNERS,
-    SOURCE,
-    Comparison,
-    learner_options,
-)
+from anmrehab.baselines import REGISTRY
+from anmrehab.experiments.compare.context import K_INTERMEDIATE, SOURCE, Comparison
+from anmrehab.experiments.compare.learners import BOUNDS, LEARNERS, learner_options
 from anmrehab.experiments.framework.plan import RunPlan
 from anmrehab.experiments.framework.spec import PREVIOUS, RunSpec, Stage, as_points
+from anmrehab.experiments.world import movements as world
 from anmrehab.rehab.progressive import interpolate_stages, split_budget, stage_names
 
 __all__ = ["progressive_specs", "toronto_bound_specs", "weight", "world_pairs", "world_specs"]
@@ -160,5 +155,5 @@ def toronto_bound_specs(p: RunPlan, bounds) -> list[RunSpec]:
 def weight(spec: RunSpec) -> float:
     """Rough relative cost of a run, to start the longest first (random search simulates a
     whole fresh subnet per evaluation; a bound makes one)."""
-    per_eval = {"random": 6.0, "anm": 1.0, "cmaes": 0.3, "ga": 0.2, "ik": 0.0}
-    return spec.budget * per_eval.get(spec.learner, 0.0) + (500 if spec.learner == "ik" else 0)
+    rec = REGISTRY[spec.learner]
+    return spec.budget * rec.cost_per_eval + rec.fixed_cost

@@ -21,9 +21,10 @@ import numpy as np
 from anmrehab.data.trsp import MOVEMENTS, SIDES, Dataset, TRSPWarning, centrals, load_dataset
 from anmrehab.data.trsp.synth import write_synthetic
 from anmrehab.errors import DatasetError, OptionError
+from anmrehab.plan.request.settings import BOUNDS_SCOPES
+from anmrehab.plan.source.trsp import learner_bounds
 from anmrehab.rehab.clustering import ClusterResult, cluster_movement
 from anmrehab.rehab.matching import MatchResult, match_patients
-from anmrehab.rehab.plan_source import BOUNDS_SCOPES, learner_bounds
 
 __all__ = [
     "COMPENSATION",
@@ -47,7 +48,7 @@ def load_or_synthesize(
         warnings.simplefilter("ignore", TRSPWarning)
         if path is not None:
             ds = load_dataset(path)
-            source = str(ds.root)
+            source = _source(ds)
         else:
             with tempfile.TemporaryDirectory(prefix="anmrehab-trsp-") as tmp:
                 write_synthetic(Path(tmp), seed=synth_seed, profile=profile)
@@ -62,6 +63,16 @@ def load_or_synthesize(
         "synthetic_info": ds.synthetic_info if ds.synthetic else None,
     }
     return ds, info
+
+
+def _source(ds: Dataset) -> str:
+    """Where a dataset read from a folder came from: the folder, or (the synthetic stand-in)
+    how it was made, which says more than a folder that may be temporary."""
+    if not ds.synthetic:
+        return str(ds.root)
+    si = ds.synthetic_info or {}
+    how = " ".join(f"--{k} {si[k]}" for k in ("seed", "profile") if k in si)
+    return f"synthetic stand-in (anmrehab trsp synth {how}), read from a folder".replace("  ", " ")
 
 
 def banner(info: dict) -> str | None:

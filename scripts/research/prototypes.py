@@ -20,7 +20,8 @@ Mutation (where in the cycle: step III of a cytoskeletal cycle):
   rate ← max(``adapt_min``, rate · a^(−1/4)). 0: off.
 - ``shift``: s > 0 adds a fifth class, *timing*: each chosen neuron's spike train is moved by
   ±1..s steps (the move is its offset, kept with its genome, capped at ± ``shift_max``); spikes
-  moved out of the window are lost. Copy j mutates class (j + cycle) mod 5.
+  moved out of the window are lost. Copy j mutates class (j + cycle) mod 5. ``shift_n`` > 0:
+  a timing copy moves exactly that many neurons (else as its ``counts`` entry says).
 
 - ``rebind``: ``any`` (today: a readin enzyme that is rebound listens to any other input line)
   or ``near``: to the next level up or down of the same axis (equal odds; the only neighbour
@@ -96,6 +97,7 @@ class Proto:
     cells: str = "nearest"
     trains: str = "merged"
     rebind: str = "any"
+    shift_n: int = 0
     fresh: int = 0
     warm_rate: float = -1.0
     warm_cycles: int = 0
@@ -498,6 +500,7 @@ class XANM(ANM):
             )  # fmt: skip
         else:
             counts = x.count_list(n_sub - 1)
+            decide = uniforms[:, :, 0].copy()
             chosen = np.zeros((n_sub, m), np.bool_)
             for s in range(1, n_sub):
                 c = counts[s - 1]
@@ -517,7 +520,11 @@ class XANM(ANM):
             )  # fmt: skip
             if shift:
                 for s in np.flatnonzero(classes == TIMING):
-                    for n in np.flatnonzero(chosen[s]):
+                    which = chosen[s]
+                    if x.shift_n > 0:  # exactly shift_n neurons: the smallest decide uniforms
+                        which = np.zeros(m, np.bool_)
+                        which[np.argsort(decide[s], kind="stable")[: x.shift_n]] = True
+                    for n in np.flatnonzero(which):
                         u1, u2 = uniforms[s, n, 1], uniforms[s, n, 2]
                         step = 1 + min(int(u2 * x.shift), x.shift - 1)
                         off = st.x_offset[s, n] + (step if u1 < 0.5 else -step)
@@ -548,6 +555,10 @@ class XANM(ANM):
 
 # ----------------------------------------------------------------------------- registry
 ANM_FIELDS = {f.name for f in fields(ANMParams)}
+#: The options the first screens were cached with (``XANMLearner.key_options``).
+FIRST_OPTIONS = (
+    "counts adapt adapt_min shift shift_max lag cells trains rebind fresh warm_rate warm_cycles"
+).split()
 PROTO_FIELDS = {f.name for f in fields(Proto)}
 
 
@@ -586,7 +597,13 @@ class XANMLearner:
         object.__setattr__(self, "log", log)
 
     def key_options(self) -> dict:
-        return {**self.params.to_dict(), **{f"x_{k}": v for k, v in asdict(self.proto).items()}}
+        """The run-cache key: every ANM parameter, the first prototype options, and any
+        option added later only when it is not at its default (so that adding an option does
+        not change the keys of runs already cached)."""
+        mine = asdict(self.proto)
+        blank = asdict(Proto())
+        keep = {k: v for k, v in mine.items() if k in FIRST_OPTIONS or v != blank[k]}
+        return {**self.params.to_dict(), **{f"x_{k}": v for k, v in keep.items()}}
 
     def run(self, task, budget, rng, *, start: History | None = None) -> History:
         check_run_args(self, task, budget, rng, start)

@@ -576,7 +576,7 @@ if "xanm" in REGISTRY:  # imported twice (the plugin loader and a direct import)
     del REGISTRY["xanm"]
 
 
-@register("xanm")
+@register("xanm", label="ANM (prototype)", options=("params",))
 @dataclass(frozen=True, init=False)
 class XANMLearner:
     """The prototype ANM behind the learners' API (as :class:`ANMLearner`)."""

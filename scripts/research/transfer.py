@@ -71,8 +71,8 @@ def _range_for(name: str, out_range: str, traj, bounds):
 
 def run_chain(job) -> dict:
     setting, design, chain, seed, budget, out_range, plugin = job
-    from anmrehab.experiments import world
     from anmrehab.experiments.framework.spec import stable_hash
+    from anmrehab.experiments.world import movements as world
     from anmrehab.tasks import CartesianTask
 
     cl.load_plugin(plugin)
@@ -120,7 +120,7 @@ def run_chain(job) -> dict:
 def chains_of(design: str):
     if design == "toronto":
         return [(mv, rep, members) for mv, rep, members in toronto_chains()[0]]
-    from anmrehab.experiments import world
+    from anmrehab.experiments.world import movements as world
 
     src = world.combos()[0]  # the 4-DOF movement
     return [(src, tuple(c for c in world.combos() if c != src))]

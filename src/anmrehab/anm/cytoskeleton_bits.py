@@ -550,7 +550,9 @@ def advance(
                 and same_energy(charged, energy, parent, t)
             ):
                 # back in the parent's state: on to the next step where it can differ
-                nxt = next_matter(t + 1, parent, summary, watch, lines, n_lines, input_lines, delta_in)
+                nxt = next_matter(
+                    t + 1, parent, summary, watch, lines, n_lines, input_lines, delta_in
+                )
                 if nxt >= n_steps:
                     break
                 if nxt - t > STEP_ON:

@@ -269,9 +269,7 @@ def decode_candidates(
         equal = True
         for g in range(n_groups):
             row = outs[i, g]
-            if _group_unchanged(
-                raster, mask, diff, base_raster, base_mask, g * per, (g + 1) * per
-            ):
+            if _group_unchanged(raster, mask, diff, base_raster, base_mask, g * per, (g + 1) * per):
                 row[:] = base_out[g]
             else:
                 decode_group(raster, mask, g, consts, per_group, flags, weights, work, row)

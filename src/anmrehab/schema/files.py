@@ -77,6 +77,7 @@ class RunJson(_Record):
     params_digest: Text[64] = ""
     best_constant_dtw: Real[0, None]
     carry_over_dtw: Real[0, None] | None = None
+    output_range: Text[1000] | None = None
     wall_time_s: Seconds
 
     @model_validator(mode="after")

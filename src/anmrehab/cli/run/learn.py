@@ -73,6 +73,7 @@ def learn(
     input_path,
     target_path,
     kind,
+    output_range,
     cycles,
     seed,
     out,
@@ -150,6 +151,7 @@ def learn(
                 force=force,
                 go_ahead=yes,
                 checked=lambda: checked.append(True),
+                output_range=output_range,
             )
     if res.status == "interrupted":
         click.echo(

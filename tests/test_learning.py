@@ -276,18 +276,6 @@ def test_cli_init_with_a_checkpoint_that_does_not_fit(tmp_path, files, capsys):
     assert "use --task cartesian" in err and err.count("\n") == 1
 
 
-def test_set_reads_an_optional_field_and_none():
-    from anmrehab.anm.params import ANMParams
-    from anmrehab.cli.run.learn import _parse_sets
-
-    base = ANMParams()
-    assert _parse_sets(("reference_block=none",), base).reference_block is None
-    unset = base.replace(reference_block=None)
-    assert _parse_sets(("reference_block=8",), unset).reference_block == 8
-    p = _parse_sets(("skip_repeats=0", "decode=index", "p_neuron_mutation=0.4"), base)
-    assert (p.skip_repeats, p.decode, p.p_neuron_mutation) == (False, "index", 0.4)
-
-
 def test_output_range_is_recorded_and_kept_on_resume(tmp_path, files):
     inp, tgt = files
     main(

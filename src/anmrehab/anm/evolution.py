@@ -203,9 +203,9 @@ class ANM:
     def _scores(self, rasters: np.ndarray, masks: np.ndarray, differs: np.ndarray):
         """Fitness of each candidate: ``rasters[i]`` under ``masks[i]`` (one raster or one
         mask is shared by all; ``differs``: which trains may differ from the elite's, see
-        :func:`~anmrehab.anm.decoder.decode_candidates`). A group unchanged from the elite's (the same enabled spike
-        trains, the same mask bits) takes the elite's decoded output instead of being decoded
-        again. With ``skip_repeats``, an output identical to the elite's is given the elite's
+        :func:`~anmrehab.anm.decoder.decode_candidates`). A group unchanged from the elite's
+        (the same enabled spike trains, the same mask bits) takes the elite's decoded output
+        instead of being decoded again. With ``skip_repeats``, an output identical to the elite's is given the elite's
         known fitness without scoring it again (the fitness is a function of the output
         alone), so it costs no fitness evaluation."""
         st = self.state

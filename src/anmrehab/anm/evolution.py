@@ -205,9 +205,9 @@ class ANM:
         mask is shared by all; ``differs``: which trains may differ from the elite's, see
         :func:`~anmrehab.anm.decoder.decode_candidates`). A group unchanged from the elite's
         (the same enabled spike trains, the same mask bits) takes the elite's decoded output
-        instead of being decoded again. With ``skip_repeats``, an output identical to the elite's is given the elite's
-        known fitness without scoring it again (the fitness is a function of the output
-        alone), so it costs no fitness evaluation."""
+        instead of being decoded again. With ``skip_repeats``, an output identical to the
+        elite's is given the elite's known fitness without scoring it again (the fitness is a
+        function of the output alone), so it costs no fitness evaluation."""
         st = self.state
         known = self.params.skip_repeats and math.isfinite(st.elite_fitness)
         n = max(rasters.shape[0], masks.shape[0])

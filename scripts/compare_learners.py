@@ -102,9 +102,13 @@ def parse_setting(text: str) -> tuple[str, dict]:
 def build_learner(name: str, opts: dict):
     from anmrehab.anm import ANMParams
     from anmrehab.baselines import make_learner
+    from anmrehab.baselines.base import learner_record
 
     if name in ("anm", "random"):
         return make_learner(name, params=ANMParams(**opts))
+    from_options = getattr(learner_record(name).factory, "from_options", None)
+    if from_options is not None:  # a plugin learner that reads its own options
+        return from_options(**opts)
     return make_learner(name, **opts)
 
 
@@ -403,7 +407,7 @@ def resolved(setting: str) -> str:
 
     name, opts = parse_setting(setting)
     if name in ("anm", "random"):
-        full = ANMParams(**opts).to_dict()
+        full = ANMParams(**opts).key_dict()
     else:
         learner = build_learner(name, opts)
         full = learner.key_options() if hasattr(learner, "key_options") else opts
@@ -454,6 +458,13 @@ def load_cache(path: Path) -> dict:
             out[rec["id"]] = rec
             longer.append(rec)
     for rec in longer:
+        args = (rec["setting"], rec["suite"], rec["task"], rec["seed"])
+        try:  # a setting whose meaning changed since (a default changed) answers for nothing
+            current = job_key(*args, int(rec["budget"]), rec.get("range", "bounds"))
+        except Exception:  # a setting that no longer parses
+            continue
+        if current != rec["id"]:
+            continue
         for e in rec["at"]:
             if int(e) < rec["budget"]:
                 try:

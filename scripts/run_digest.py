@@ -32,6 +32,7 @@ import numpy as np
 
 from anmrehab.anm import ANM, ANMParams
 from anmrehab.anm.genome import FIELDS
+from anmrehab.anm.params import EARLIER
 from anmrehab.arm.movements import world_trajectory
 from anmrehab.baselines import make_learner
 from anmrehab.tasks import ArmTask, CartesianTask
@@ -70,6 +71,9 @@ def digest_state(anm: ANM) -> str:
     _update(h, "levels", list(st.history_level))
     _update(h, "carry_over", [[int(c), float(v).hex()] for c, v in st.carry_over])
     _update(h, "rng", st.rng.bit_generator.state)
+    if anm.params.shift_steps > 0:  # (hashed only where they can differ from 0)
+        _update(h, "offset", st.offset)
+        _update(h, "elite_offset", st.elite_offset)
     _update(h, "output", np.asarray(anm.best_output(), np.float64))
     return h.hexdigest()[:20]
 
@@ -107,7 +111,10 @@ def cartesian(n: int = 40, phase: float = 0.0) -> CartesianTask:
 
 
 # ----------------------------------------------------------------------------- runs
-P = ANMParams()
+#: The runs were recorded before the sample-and-hold decoding and the timing class: they keep
+#: those off (the earlier defaults), and ``new/...`` runs the defaults of today.
+P = ANMParams(**EARLIER)
+NEW = ANMParams()
 
 
 def _plain(task, params, seed, cycles, **kw):
@@ -126,14 +133,14 @@ def _switch(seed):
     return digest_state(anm)
 
 
-def _resume(seed):
+def _resume(seed, params=P):
     task = arm("swing+up-lift")
     with tempfile.TemporaryDirectory() as tmp:
-        first = ANM(task, P, seed=seed)
+        first = ANM(task, params, seed=seed)
         first.run(150)
         path = Path(tmp) / "c.npz"
         first.save(path)
-        resumed = ANM.load(path, task, P)
+        resumed = ANM.load(path, task, params)
         resumed.run(150)
         return digest_state(resumed)
 
@@ -141,7 +148,7 @@ def _resume(seed):
 def _learner(seed, kind):
     rng = np.random.default_rng(seed)
     task = arm("side-lift") if kind == "arm" else cartesian(30)
-    anm = make_learner("anm")
+    anm = make_learner("anm", params=P)
     first = anm.run(task, 800, rng)
     second_task = arm("up-lift") if kind == "arm" else cartesian(30, phase=0.4)
     second = anm.run(second_task, 400, np.random.default_rng(seed + 1), start=first)
@@ -209,6 +216,10 @@ RUNS = {
     "resume": lambda: _resume(14),
     "learner/arm": lambda: _learner(15, "arm"),
     "learner/cartesian": lambda: _learner(16, "cartesian"),
+    "new/arm": lambda: _plain(arm("shrug+swing+side-lift+up-lift"), NEW, 17, 300),
+    "new/cartesian": lambda: _plain(cartesian(), NEW.replace(neurons_per_subnet=33), 18, 300),
+    "new/cache-off": lambda: _plain(arm("shrug+up-lift"), NEW, 19, 150, use_cache=False),
+    "new/resume": lambda: _resume(20, NEW),
 }
 
 

@@ -65,6 +65,7 @@ from anmrehab.anm.decoder import Decoder, same_output
 from anmrehab.anm.decoding import affine_map, control_weights
 from anmrehab.anm.genome import random_genome
 from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, mutate_population
+from anmrehab.anm.params import EARLIER
 from anmrehab.anm.state import CYTOSKELETAL
 from anmrehab.baselines.anm_learner import STALL_CYCLES, cycle_cost, params_for
 from anmrehab.baselines.base import (
@@ -416,7 +417,7 @@ class XANM(ANM):
         _shift_rows(st.elite_raster, st.x_elite_offset, self._ebuf)
         return self._ebuf
 
-    def _fitness(self, raster, mask):
+    def _fitness(self, raster, mask, offsets=None):
         if raster is self.state.elite_raster:
             raster = self._elite_eff()
         return float(self.task.fitness(self._decoder(raster, mask)))
@@ -569,7 +570,7 @@ def split_options(opts: dict) -> tuple[ANMParams, Proto]:
     a = {k: v for k, v in opts.items() if k in ANM_FIELDS}
     x = {k: (str(v) if k in ("counts", "cells", "trains", "rebind") else v) for k, v in opts.items()
          if k in PROTO_FIELDS}  # fmt: skip
-    return ANMParams(**a), Proto(**x)
+    return ANMParams(**{**EARLIER, **a}), Proto(**x)
 
 
 if "xanm" in REGISTRY:  # imported twice (the plugin loader and a direct import)
@@ -581,7 +582,7 @@ if "xanm" in REGISTRY:  # imported twice (the plugin loader and a direct import)
 class XANMLearner:
     """The prototype ANM behind the learners' API (as :class:`ANMLearner`)."""
 
-    params: ANMParams = field(default_factory=ANMParams)
+    params: ANMParams = field(default_factory=lambda: ANMParams(**EARLIER))
     proto: Proto = field(default_factory=Proto)
     log: list | None = field(default=None, compare=False)
 
@@ -592,9 +593,14 @@ class XANMLearner:
         if opts:
             a, x = split_options(opts)
             params, proto = (params or a), (proto or x)
-        object.__setattr__(self, "params", params if params is not None else ANMParams())
+        object.__setattr__(self, "params", params if params is not None else ANMParams(**EARLIER))
         object.__setattr__(self, "proto", proto if proto is not None else Proto())
         object.__setattr__(self, "log", log)
+
+    @classmethod
+    def from_options(cls, **opts) -> XANMLearner:
+        """The learner of ``compare_learners.py``'s ``xanm:opt=value,...``."""
+        return cls(**opts)
 
     def key_options(self) -> dict:
         """The run-cache key: every ANM parameter, the first prototype options, and any
@@ -603,7 +609,7 @@ class XANMLearner:
         mine = asdict(self.proto)
         blank = asdict(Proto())
         keep = {k: v for k, v in mine.items() if k in FIRST_OPTIONS or v != blank[k]}
-        return {**self.params.to_dict(), **{f"x_{k}": v for k, v in keep.items()}}
+        return {**self.params.key_dict(), **{f"x_{k}": v for k, v in keep.items()}}
 
     def run(self, task, budget, rng, *, start: History | None = None) -> History:
         check_run_args(self, task, budget, rng, start)
@@ -660,7 +666,9 @@ def _self_check() -> None:
     tgt = inp[::-1] + 0.02
     task = CartesianTask(inp, tgt, np.array([[-0.3] * 3, [0.4] * 3]))
     for seed in range(3):
-        a = make_learner("anm").run(task, 800, np.random.default_rng(seed))
+        a = make_learner("anm", params=ANMParams(**EARLIER)).run(
+            task, 800, np.random.default_rng(seed)
+        )
         b = XANMLearner().run(task, 800, np.random.default_rng(seed))
         assert np.array_equal(a.best, b.best), "xanm with defaults differs from the ANM"
     p = params_for(ANMParams(), task)

@@ -7,7 +7,13 @@ Format (``FORMAT_VERSION`` 1): a NumPy ``.npz`` archive (a zip file) holding
   ``task_name``, ``cycle``, ``elite_fitness``, ``history_fitness``, ``history_level``,
   ``carry_over``, ``rng`` (the bit generator's name and state) and ``digest``;
 - the arrays ``genome_<field>`` (S, M, G, G), ``raster`` (S, M, T), ``elite_<field>`` (M, G, G),
-  ``elite_raster`` (M, T), ``masks`` (H, M), ``mask`` (M,) and ``input_lines`` (N, 3).
+  ``elite_raster`` (M, T), ``masks`` (H, M), ``mask`` (M,), ``input_lines`` (N, 3), and the
+  timing offsets ``offset`` (S, M) and ``elite_offset`` (M,) (int64; docs/model.md §6).
+
+A version-1 file written before the timing offsets existed has no ``offset`` arrays: it was
+made with the timing class off (``shift_steps`` = 0, which its parameters say, since a field
+a stored dict lacks takes its earlier value), so every offset was 0, and it loads with zero
+offsets, which resumes it exactly.
 
 ``digest`` is a SHA-256 over every array's bytes and the rest of ``meta``; a file whose digest
 does not match is refused as corrupt. Files are written atomically.
@@ -85,6 +91,11 @@ def _arrays(state) -> dict[str, np.ndarray]:
     out["masks"] = state.masks
     out["mask"] = state.mask
     out["input_lines"] = state.input_lines
+    s, m = state.raster.shape[:2]
+    out["offset"] = state.offset if state.offset is not None else np.zeros((s, m), np.int64)
+    out["elite_offset"] = (
+        state.elite_offset if state.elite_offset is not None else np.zeros(m, np.int64)
+    )
     return out
 
 
@@ -247,6 +258,20 @@ def load_checkpoint(path, params: ANMParams | None = None):
         bitgen.state = rng_state
     except Exception as exc:
         raise CheckpointError(f"{path}: the saved random generator is unusable ({exc})") from None
+    s, m = data["raster"].shape[:2]
+    offset = data.get("offset", np.zeros((s, m), np.int64))
+    elite_offset = data.get("elite_offset", np.zeros(m, np.int64))
+    if (
+        offset.shape != (s, m)
+        or elite_offset.shape != (m,)
+        or max(np.abs(offset).max(initial=0), np.abs(elite_offset).max(initial=0))
+        > stored.shift_max
+    ):
+        raise CheckpointError(
+            f"{path}: corrupt checkpoint (timing offsets of shape {offset.shape} and "
+            f"{elite_offset.shape} for {s} subnets of {m} neurons, or beyond shift_max="
+            f"{stored.shift_max}); use another checkpoint or start afresh"
+        )
     state = ANMState(
         genome=Genome(*(data[f"genome_{f}"] for f in FIELDS)),
         raster=data["raster"],
@@ -261,5 +286,7 @@ def load_checkpoint(path, params: ANMParams | None = None):
         history_fitness=[_unfloat(x) for x in meta["history_fitness"]],
         history_level=list(meta["history_level"]),
         carry_over=[(int(c), _unfloat(v)) for c, v in meta.get("carry_over", [])],
+        offset=offset.astype(np.int64),
+        elite_offset=elite_offset.astype(np.int64),
     )
     return state, stored

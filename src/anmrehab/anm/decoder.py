@@ -46,18 +46,24 @@ def same_output(a, b) -> bool:
 
 
 @njit(cache=True, nogil=True)
-def group_values(raster, mask, lo, hi, a, b, consts, vals, mids, merged):
+def group_values(raster, mask, offsets, lo, hi, a, b, consts, vals, mids, lefts, merged):
     """The values of the intervals between the merged spikes of neurons ``lo..hi − 1``
-    (those enabled by ``mask``) into ``vals``, and twice their midpoints into ``mids``;
-    returns ``(number of values, number of spikes)``."""
+    (those enabled by ``mask``, each train moved by its ``offsets[n]`` steps, spikes moved out
+    of the window lost) into ``vals``, twice their midpoints into ``mids`` and their first
+    spikes into ``lefts``; returns ``(number of values, number of spikes)``."""
     n_steps = raster.shape[1]
     delta_max, scale, gain, offset = consts[0], consts[1], consts[2], consts[3]
     merged[:] = 0
     for n in range(lo, hi):  # how many of the enabled neurons fire at each step
         if mask[n]:
             row = raster[n]
-            for t in range(n_steps):
-                merged[t] += row[t]
+            d = offsets[n]
+            if d == 0:
+                for t in range(n_steps):
+                    merged[t] += row[t]
+            else:
+                for t in range(max(0, -d), min(n_steps, n_steps - d)):
+                    merged[t + d] += row[t]
     n_spk = 0
     prev = -1
     m = 0
@@ -72,6 +78,7 @@ def group_values(raster, mask, lo, hi, a, b, consts, vals, mids, merged):
                     x = 1.0
                 vals[m] = a * (scale / (1.0 + np.exp(-gain * (x - 0.5) * 2.0)) + offset) + b
                 mids[m] = t + prev
+                lefts[m] = prev
                 m += 1
             prev = t
             n_spk += 1
@@ -120,6 +127,35 @@ def cells_by_time(vals, mids, m, n_steps, sums, counts):
 
 
 @njit(cache=True, nogil=True)
+def cells_cover(vals, mids, lefts, m, n_steps, sums, counts):
+    """``decode="time"``, ``decode_cells="cover"``: sample and hold. Interval i holds its
+    value over the steps [left, right + 1) (right = ``mids[i] − lefts[i]``); cell c is the
+    region of the window nearest knot c, [(c − ½) w, (c + ½) w) with w = (T − 1) / (K − 1),
+    the first and last open-ended; each cell adds the value times the overlap."""
+    k = sums.shape[0]
+    span = n_steps - 1 if n_steps > 1 else 1
+    w_cell = span / (k - 1)
+    for i in range(m):
+        lo_t = float(lefts[i])
+        hi_t = float(mids[i] - lefts[i] + 1)
+        v = vals[i]
+        c0 = int(max(lo_t / w_cell - 0.5, 0.0))
+        for c in range(c0, k):
+            a0 = (c - 0.5) * w_cell
+            a1 = (c + 0.5) * w_cell
+            if c == 0:
+                a0 = -1e300
+            if c == k - 1:
+                a1 = 1e300
+            if a0 >= hi_t:
+                break
+            ov = min(hi_t, a1) - max(lo_t, a0)
+            if ov > 0:
+                sums[c] += v * ov
+                counts[c] += ov
+
+
+@njit(cache=True, nogil=True)
 def fill_controls(sums, counts, controls):
     """Cell means; empty cells linear between non-empty neighbours, held at the ends."""
     k = sums.shape[0]
@@ -160,6 +196,7 @@ def scratch(n_neurons: int, n_steps: int, n_out: int, n_controls: int):
     return (
         np.empty(n_neurons * n_steps + 1),  # values of the intervals
         np.empty(n_neurons * n_steps + 1, np.int64),  # twice their midpoints
+        np.empty(n_neurons * n_steps + 1, np.int64),  # their first spikes
         np.empty(n_steps, np.int64),  # merged spike counts
         np.empty(n_out),  # values spread by index
         np.empty((3, n_controls)),  # cell sums, cell counts, controls
@@ -167,18 +204,21 @@ def scratch(n_neurons: int, n_steps: int, n_out: int, n_controls: int):
 
 
 @njit(cache=True, nogil=True)
-def decode_group(raster, mask, g, consts, per_group, flags, weights, work, out_row):
-    """Group ``g`` of a subnet's raster (M, T) under ``mask`` into ``out_row`` (n_out,).
+def decode_group(raster, mask, offsets, g, consts, per_group, flags, weights, work, out_row):
+    """Group ``g`` of a subnet's raster (M, T) under ``mask``, each train moved by its
+    ``offsets`` (M,), into ``out_row`` (n_out,).
 
     ``consts`` = (delta_max, scale, gain, offset), ``per_group`` rows = (coef_a, coef_b, rest,
-    v_lo, v_hi), ``flags`` = (silent_rest, mode, clip), ``work`` from :func:`scratch`."""
-    vals, mids, merged, by_index, cells = work
+    v_lo, v_hi), ``flags`` = (silent_rest, mode, clip, cover), ``work`` from :func:`scratch`."""
+    vals, mids, lefts, merged, by_index, cells = work
     n_groups = per_group.shape[1]
     per = raster.shape[0] // n_groups
     n_out = out_row.shape[0]
     a = per_group[0, g]
     b = per_group[1, g]
-    m, n_spk = group_values(raster, mask, g * per, (g + 1) * per, a, b, consts, vals, mids, merged)
+    m, n_spk = group_values(
+        raster, mask, offsets, g * per, (g + 1) * per, a, b, consts, vals, mids, lefts, merged
+    )
     if n_spk < 2:  # a silent group
         if flags[0] != 0:
             v = per_group[2, g]
@@ -187,8 +227,9 @@ def decode_group(raster, mask, g, consts, per_group, flags, weights, work, out_r
         for j in range(n_out):
             out_row[j] = v
         return
-    spread_by_index(vals, m, by_index)
     mode = flags[1]
+    if mode != 2:
+        spread_by_index(vals, m, by_index)
     if mode == 0:  # "index"
         for j in range(n_out):
             out_row[j] = by_index[j]
@@ -198,29 +239,34 @@ def decode_group(raster, mask, g, consts, per_group, flags, weights, work, out_r
     counts[:] = 0.0
     if mode == 1:  # "controls"
         cells_by_index(by_index, sums, counts)
-    else:  # "time"
+    elif flags[3] != 0:  # "time", sample and hold
+        cells_cover(vals, mids, lefts, m, raster.shape[1], sums, counts)
+    else:  # "time", nearest knot
         cells_by_time(vals, mids, m, raster.shape[1], sums, counts)
     fill_controls(sums, counts, controls)
     controls_to_samples(controls, weights, flags[2] != 0, per_group[3, g], per_group[4, g], out_row)
 
 
 @njit(cache=True, nogil=True)
-def decode_into(raster, mask, consts, per_group, flags, weights, work, out):
+def decode_into(raster, mask, offsets, consts, per_group, flags, weights, work, out):
     """Every group of one subnet into ``out`` (G, n_out)."""
     for g in range(out.shape[0]):
-        decode_group(raster, mask, g, consts, per_group, flags, weights, work, out[g])
+        decode_group(raster, mask, offsets, g, consts, per_group, flags, weights, work, out[g])
 
 
 @njit(cache=True, nogil=True)
-def _group_unchanged(raster, mask, differs, base_raster, base_mask, lo, hi):
+def _group_unchanged(raster, mask, offsets, differs, base_raster, base_mask, base_offsets, lo, hi):
     """Whether neurons ``lo..hi − 1`` decode as in the base: the same mask bits, and the
-    same spike trains where enabled (``differs[n]`` false says a train is the base's; an
-    empty ``differs`` says nothing, and the trains are compared)."""
+    same spike trains and timing offsets where enabled (``differs[n]`` false says a train is
+    the base's automaton's; an empty ``differs`` says nothing, and the trains are compared).
+    A timing mutation changes an offset and not the automaton, so offsets are always compared."""
     known = differs.shape[0] > 0
     for n in range(lo, hi):
         if mask[n] != base_mask[n]:
             return False
         if mask[n]:
+            if offsets[n] != base_offsets[n]:
+                return False
             if known:
                 if differs[n]:
                     return False
@@ -237,9 +283,11 @@ def _group_unchanged(raster, mask, differs, base_raster, base_mask, lo, hi):
 def decode_candidates(
     rasters,
     masks,
+    offsets,
     differs,
     base_raster,
     base_mask,
+    base_offsets,
     base_out,
     consts,
     per_group,
@@ -250,7 +298,8 @@ def decode_candidates(
     same,
 ):
     """Decode candidates i = 0 .. len(outs) − 1: candidate i is ``rasters[i]`` under
-    ``masks[i]`` (a single raster or mask is shared by all); ``differs[i, n]`` says whether
+    ``masks[i]`` with timing ``offsets[i]`` (a single raster, mask or offsets row is shared by
+    all; the base's are ``base_offsets``); ``differs[i, n]`` says whether
     its neuron n's train may differ from the base's (``differs`` of shape (0, 0): unknown,
     compare the trains; (1, M): shared by all). A group whose mask bits and enabled spike
     trains are the base's (the elite's, whose output is ``base_out``) takes the base's
@@ -262,6 +311,7 @@ def decode_candidates(
     for i in range(outs.shape[0]):
         raster = rasters[i] if rasters.shape[0] > 1 else rasters[0]
         mask = masks[i] if masks.shape[0] > 1 else masks[0]
+        offs = offsets[i] if offsets.shape[0] > 1 else offsets[0]
         if differs.shape[0] == 0:
             diff = none
         else:
@@ -269,10 +319,13 @@ def decode_candidates(
         equal = True
         for g in range(n_groups):
             row = outs[i, g]
-            if _group_unchanged(raster, mask, diff, base_raster, base_mask, g * per, (g + 1) * per):
+            lo, hi = g * per, (g + 1) * per
+            if _group_unchanged(
+                raster, mask, offs, diff, base_raster, base_mask, base_offsets, lo, hi
+            ):
                 row[:] = base_out[g]
             else:
-                decode_group(raster, mask, g, consts, per_group, flags, weights, work, row)
+                decode_group(raster, mask, offs, g, consts, per_group, flags, weights, work, row)
             if equal:
                 for j in range(row.shape[0]):
                     if row[j] != base_out[g, j]:
@@ -309,24 +362,44 @@ class Decoder:
         self._per_group = np.ascontiguousarray(
             np.stack([self.coef_a, self.coef_b, self.rest, self.v_lo, self.v_hi])
         )
-        self._flags = np.array([int(self.silent_rest), self.mode, int(self.clip)], np.int64)
+        self.cover = params.decode == "time" and params.decode_cells == "cover"
+        self._flags = np.array(
+            [int(self.silent_rest), self.mode, int(self.clip), int(self.cover)], np.int64
+        )
         self._k = params.n_controls
         self._work = None
+        self._no_offsets = np.zeros(0, np.int64)
 
     def _scratch(self, raster: np.ndarray):
         per, steps = raster.shape[-2] // self.n_groups, raster.shape[-1]
         w = self._work
-        if w is None or w[0].shape[0] != per * steps + 1 or w[2].shape[0] != steps:
+        if w is None or w[0].shape[0] != per * steps + 1 or w[3].shape[0] != steps:
             w = self._work = scratch(per, steps, self.n_out, self._k)
         return w
 
-    def __call__(self, raster: np.ndarray, mask: np.ndarray, out: np.ndarray | None = None):
-        """The (G, n_out) output of one subnet's raster (M, T) under ``mask``."""
+    def _zeros(self, m: int) -> np.ndarray:
+        z = self._no_offsets
+        if z.shape[0] != m:
+            z = self._no_offsets = np.zeros(m, np.int64)
+        return z
+
+    def __call__(
+        self,
+        raster: np.ndarray,
+        mask: np.ndarray,
+        out: np.ndarray | None = None,
+        offsets: np.ndarray | None = None,
+    ):
+        """The (G, n_out) output of one subnet's raster (M, T) under ``mask``, each train
+        moved by its timing ``offsets`` (M,) (none: unmoved)."""
         if out is None:
             out = np.empty((self.n_groups, self.n_out))
+        if offsets is None:
+            offsets = self._zeros(raster.shape[0])
         decode_into(
             raster,
             mask,
+            offsets,
             self._consts,
             self._per_group,
             self._flags,
@@ -337,17 +410,35 @@ class Decoder:
         return out
 
     def candidates(
-        self, rasters, masks, differs, base_raster, base_mask, base_out, outs, same
+        self,
+        rasters,
+        masks,
+        differs,
+        base_raster,
+        base_mask,
+        base_out,
+        outs,
+        same,
+        offsets=None,
+        base_offsets=None,
     ) -> None:
         """Decode candidates into ``outs`` (C, G, n_out), reusing the base's groups where
         they are unchanged; ``same`` (C,) says which equal the base's output
-        (:func:`decode_candidates`)."""
+        (:func:`decode_candidates`). ``offsets`` (C, M) or (1, M) and ``base_offsets`` (M,):
+        the timing offsets (none: unmoved)."""
+        m = base_raster.shape[0]
+        if base_offsets is None:
+            base_offsets = self._zeros(m)
+        if offsets is None:
+            offsets = base_offsets[None]
         decode_candidates(
             rasters,
             masks,
+            offsets,
             differs,
             base_raster,
             base_mask,
+            base_offsets,
             base_out,
             self._consts,
             self._per_group,
@@ -359,6 +450,6 @@ class Decoder:
         )
 
 
-def decode_subnet(raster, mask, n_out, params, sigmoid, bounds, rest):
+def decode_subnet(raster, mask, n_out, params, sigmoid, bounds, rest, offsets=None):
     """Fast decoding of one subnet; same result as :func:`decode_reference`."""
-    return Decoder(params, sigmoid, bounds, rest, n_out)(raster, mask)
+    return Decoder(params, sigmoid, bounds, rest, n_out)(raster, mask, offsets=offsets)

@@ -24,6 +24,19 @@ b = 0). A group with fewer than two spikes is *silent* and outputs a constant (`
   on either side, and the value of the nearest non-empty cell beyond the first or last one.
   Output sample j is at window position j / (N − 1), so output time follows input time.
 
+With ``decode_cells="cover"`` (``decode="time"`` only; docs/model.md §5) the cells are filled by
+*sample and hold* instead: an interval between spikes at steps l < r holds its value over the
+r − l + 1 steps [l, r + 1), and control i is the mean of the values held in knot i's region
+(the steps nearer knot i than any other, [(i − ½) w, (i + ½) w) with w = (T − 1) / (K − 1); the
+first region open to the left, the last to the right), each weighted by how long it holds
+there. The last cell is then never empty (the last interval holds to its second spike), and
+a long interval counts in every cell it spans.
+
+**Timing offsets** (``shift_steps`` > 0, the timing mutation of docs/model.md §6): each neuron
+n has an offset d_n; its spike at step t is decoded at step t + d_n (spikes moved out of the
+window are lost). The automaton's trains are not changed: the offset is applied as they are
+decoded.
+
 For ``controls`` and ``time`` the K controls become N samples by ``control_interp``:
 ``"linear"`` (the same piecewise-linear family as the GA's and CMA-ES's control points,
 :mod:`anmrehab.baselines.controls`) or ``"smooth"`` (a natural cubic spline through the knots,
@@ -151,9 +164,13 @@ def decode_reference(
     sigmoid,
     bounds: np.ndarray,
     rest: np.ndarray,
+    offsets: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Readable decoding of one subnet: raster (M, T), mask (M,) → (G, n_out) sequences."""
+    """Readable decoding of one subnet: raster (M, T), mask (M,), timing ``offsets`` (M,)
+    (none: unmoved) → (G, n_out) sequences."""
     n_neurons, n_steps = raster.shape
+    if offsets is None:
+        offsets = np.zeros(n_neurons, np.int64)
     n_groups = bounds.shape[0]
     per = n_neurons // n_groups
     k = params.n_controls
@@ -164,7 +181,8 @@ def decode_reference(
         merged = []
         for n in range(g * per, (g + 1) * per):
             if mask[n]:
-                merged.extend(spike_times(raster[n]).tolist())
+                moved = spike_times(raster[n]) + int(offsets[n])
+                merged.extend(moved[(moved >= 0) & (moved < n_steps)].tolist())
         merged.sort()
         if len(merged) < 2:
             value = rest[g] if params.silent == "rest" else a * float(sigmoid(1.0)) + b
@@ -184,6 +202,15 @@ def decode_reference(
                 c = _nearest_knot(j, max(n_out - 1, 1), k)
                 sums[c] += by_index[j]
                 counts[c] += 1
+        elif params.decode_cells == "cover":  # "time", sample and hold
+            w = max(n_steps - 1, 1) / (k - 1)
+            edges = (np.arange(k + 1) - 0.5) * w  # knot i's region: [edges[i], edges[i + 1])
+            edges[0], edges[-1] = -np.inf, np.inf
+            for v, left, right in zip(vals, merged[:-1], merged[1:]):
+                held = np.minimum(right + 1, edges[1:]) - np.maximum(left, edges[:-1])
+                held = np.maximum(held, 0.0)
+                sums += v * held
+                counts += held
         else:  # "time": each interval at its midpoint's step in the window
             twice_midpoints = np.array(merged[:-1]) + np.array(merged[1:])
             for v, mid2 in zip(vals, twice_midpoints):

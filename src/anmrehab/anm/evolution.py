@@ -10,7 +10,9 @@ A **cycle** at the active level does: evaluate, copy the best, mutate.
 
 - *Cytoskeletal cycle*: evaluate every subnet under the current best mask; a strictly better
   one becomes the elite; copy the elite into every subnet; subnet 0 stays an unmutated copy and
-  copy j mutates class (j + cycle) mod 4, each of its neurons with p = ``p_neuron_mutation``.
+  copy j mutates class (j + cycle) mod 4, each of its neurons with p = ``p_neuron_mutation``;
+  with ``shift_steps`` > 0, class (j + cycle) mod 5, the fifth being *timing* (a neuron's
+  spike train moved by a few steps as it is decoded: its offset, kept beside its genome).
 - *Reference cycle*: evaluate every high-level neuron's mask on the elite; a strictly better
   mask becomes the best; copy it to every high-level neuron and mutate all copies but one.
 
@@ -29,7 +31,13 @@ import numpy as np
 from anmrehab.anm.checkpoint import load_checkpoint, save_checkpoint
 from anmrehab.anm.encoding import Decoder, encode_input
 from anmrehab.anm.genome import random_genome
-from anmrehab.anm.mutation import N_CLASSES, UNIFORMS_PER_NEURON, breed, mutate_masks
+from anmrehab.anm.mutation import (
+    UNIFORMS_PER_NEURON,
+    breed,
+    mutate_masks,
+    n_classes,
+    shift_offsets,
+)
 from anmrehab.anm.params import ANMParams
 from anmrehab.anm.simulation import Automaton
 from anmrehab.anm.state import CYTOSKELETAL, LEVELS, REFERENCE, ANMState, level_of
@@ -75,6 +83,7 @@ class ANM:
         self._all_stale = True  # … or all of them (a new state, task or input)
         self._elite_trains = np.zeros((0, 0), np.bool_)
         if state is not None:
+            state.fill_offsets()
             self.state = state
             self.task = None
             self.set_task(task, record=transfer)
@@ -107,6 +116,7 @@ class ANM:
             input_lines=lines,
             rng=rng,
         )
+        self.state.fill_offsets()
         self.task = task
         self._decoder = self._make_decoder(task)
         self._simulate(np.ones((p.n_subnets, m), np.bool_))
@@ -161,7 +171,7 @@ class ANM:
             self._simulate_elite()
         self._auto.follow(st.elite, st.input_lines, st.elite_raster)
         if math.isfinite(st.elite_fitness) or st.cycle > 0:
-            st.elite_fitness = self._fitness(st.elite_raster, st.mask)
+            st.elite_fitness = self._fitness(st.elite_raster, st.mask, st.elite_offset)
         if record:
             st.carry_over.append((st.cycle, st.elite_fitness))
         return st.elite_fitness
@@ -179,12 +189,15 @@ class ANM:
         )
 
     # ------------------------------------------------------------------ evaluation
-    def sequences(self, raster: np.ndarray, mask: np.ndarray) -> np.ndarray:
-        """Decoded (G, n_out) output sequences of one subnet's raster under ``mask``."""
-        return self._decoder(raster, mask)
+    def sequences(
+        self, raster: np.ndarray, mask: np.ndarray, offsets: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Decoded (G, n_out) output sequences of one subnet's raster under ``mask``, each
+        train moved by its timing ``offsets`` (none: unmoved)."""
+        return self._decoder(raster, mask, offsets=offsets)
 
-    def _fitness(self, raster: np.ndarray, mask: np.ndarray) -> float:
-        return float(self.task.fitness(self._decoder(raster, mask)))
+    def _fitness(self, raster: np.ndarray, mask: np.ndarray, offsets=None) -> float:
+        return float(self.task.fitness(self._decoder(raster, mask, offsets=offsets)))
 
     def _forget_outputs(self) -> None:
         """The decoded outputs kept between cycles are stale (a new task or decoder)."""
@@ -197,17 +210,20 @@ class ANM:
         """The elite's decoded output under the best mask, decoded once per change of either."""
         if self._elite_out is None:
             st = self.state
-            self._elite_out = self._decoder(st.elite_raster, st.mask)
+            self._elite_out = self._decoder(st.elite_raster, st.mask, offsets=st.elite_offset)
         return self._elite_out
 
-    def _scores(self, rasters: np.ndarray, masks: np.ndarray, differs: np.ndarray):
-        """Fitness of each candidate: ``rasters[i]`` under ``masks[i]`` (one raster or one
-        mask is shared by all; ``differs``: which trains may differ from the elite's, see
+    def _scores(
+        self, rasters: np.ndarray, masks: np.ndarray, differs: np.ndarray, offsets: np.ndarray
+    ):
+        """Fitness of each candidate: ``rasters[i]`` under ``masks[i]`` with timing
+        ``offsets[i]`` (one raster, mask or offsets row is shared by all; ``differs``: which
+        trains may differ from the elite's, see
         :func:`~anmrehab.anm.decoder.decode_candidates`). A group unchanged from the elite's
-        (the same enabled spike trains, the same mask bits) takes the elite's decoded output
-        instead of being decoded again. With ``skip_repeats``, an output identical to the
-        elite's is given the elite's known fitness without scoring it again (the fitness is a
-        function of the output alone), so it costs no fitness evaluation."""
+        (the same enabled spike trains and offsets, the same mask bits) takes the elite's
+        decoded output instead of being decoded again. With ``skip_repeats``, an output
+        identical to the elite's is given the elite's known fitness without scoring it again
+        (the fitness is a function of the output alone), so it costs no fitness evaluation."""
         st = self.state
         known = self.params.skip_repeats and math.isfinite(st.elite_fitness)
         n = max(rasters.shape[0], masks.shape[0])
@@ -216,7 +232,16 @@ class ANM:
             self._same = np.empty(n, np.bool_)
         outs, same = self._outs[:n], self._same[:n]
         self._decoder.candidates(
-            rasters, masks, differs, st.elite_raster, st.mask, self._elite_output(), outs, same
+            rasters,
+            masks,
+            differs,
+            st.elite_raster,
+            st.mask,
+            self._elite_output(),
+            outs,
+            same,
+            offsets,
+            st.elite_offset,
         )
         fits = np.empty(n)
         fitness = self.task.fitness
@@ -226,7 +251,8 @@ class ANM:
 
     def best_sequences(self) -> np.ndarray:
         """The elite's output sequences (e.g. motor angles) under the best mask."""
-        return self.sequences(self.state.elite_raster, self.state.mask)
+        st = self.state
+        return self.sequences(st.elite_raster, st.mask, st.elite_offset)
 
     def best_output(self) -> np.ndarray:
         """The elite's learned (n_out, 3) trajectory."""
@@ -257,25 +283,27 @@ class ANM:
         n_sub, m = st.raster.shape[:2]
         # I. evaluate every subnet under the best mask
         differs = self._auto.differs if self._differs_known else _UNKNOWN
-        fits = self._scores(st.raster, st.mask[None], differs)
+        fits = self._scores(st.raster, st.mask[None], differs, st.offset)
         b = int(np.argmin(fits))
         improved = bool(fits[b] < st.elite_fitness)  # an equal DTW does not replace the elite
         if improved:
             st.elite = st.genome[b].copy()
             st.elite_raster = st.raster[b].copy()
             st.elite_fitness = float(fits[b])
+            st.elite_offset = st.offset[b].copy()
             self._elite_out = self._outs[b].copy()
             self._auto.follow(st.elite, st.input_lines, st.elite_raster)
         # II. copy the elite (and its spike trains) into every subnet: only the neurons that
         # differ from it, those mutated in the last cytoskeletal cycle (and, with a new
         # elite, those it was mutated in); everything the first time
-        if self._touched.shape != (n_sub, m):
+        n_cls = n_classes(p.shift_steps)
+        if self._touched.shape != (n_sub, m) or len(self._classes) != n_cls:
             self._touched = np.zeros((n_sub, m), np.bool_)
             self._changed = np.zeros((n_sub, m, 4), np.uint64)
             self._stale = np.ones((n_sub, m), np.bool_)
             self._classes = [  # copy 0 is not mutated
-                np.array([-1] + [(j + c) % N_CLASSES for j in range(1, n_sub)], np.int64)
-                for c in range(N_CLASSES)
+                np.array([-1] + [(j + c) % n_cls for j in range(1, n_sub)], np.int64)
+                for c in range(n_cls)
             ]
         elif self._all_stale:
             self._stale[:] = True
@@ -284,8 +312,8 @@ class ANM:
             if improved:
                 self._stale |= self._touched[b]
         self._all_stale = False
-        # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4
-        classes = self._classes[st.cycle % N_CLASSES]
+        # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4 (mod 5 with timing)
+        classes = self._classes[st.cycle % n_cls]
         uniforms = st.rng.random((n_sub, m, UNIFORMS_PER_NEURON))
         touched = self._touched
         touched[:] = False
@@ -309,6 +337,16 @@ class ANM:
             touched,
             self._changed,
         )
+        if p.shift_steps > 0:  # the timing class: offsets, not genomes (nothing to simulate)
+            shift_offsets(
+                st.offset,
+                st.elite_offset,
+                classes,
+                uniforms,
+                p.p_neuron_mutation,
+                p.shift_steps,
+                p.shift_max,
+            )
         if not self.use_cache:  # re-simulate everyone: slower, and the same result
             touched[:] = True
         self._auto.offspring(
@@ -322,7 +360,9 @@ class ANM:
         m = st.elite_raster.shape[0]
         if self._elite_trains.shape != (1, m):
             self._elite_trains = np.zeros((1, m), np.bool_)  # the candidates' trains: the elite's
-        fits = self._scores(st.elite_raster[None], st.masks, self._elite_trains)
+        fits = self._scores(
+            st.elite_raster[None], st.masks, self._elite_trains, st.elite_offset[None]
+        )
         b = int(np.argmin(fits))
         if fits[b] < st.elite_fitness:
             st.mask = st.masks[b].copy()

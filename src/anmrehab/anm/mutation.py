@@ -1,12 +1,15 @@
-"""The four mutation classes of the cytoskeletal level, and mask mutation (docs/model.md §6).
+"""The mutation classes of the cytoskeletal level, and mask mutation (docs/model.md §6).
 
-Classes (copy j of the elite mutates class ``(j + cycle) mod 4``):
+Classes (copy j of the elite mutates class ``(j + cycle) mod 4``, or ``mod 5`` with the timing
+class on):
 
 0. MAP: toggle one edge (horizontal or vertical, equal odds).
 1. Component type: set one site to a different type; a site holding an enzyme is never emptied.
 2. Readin: move one enzyme to another non-empty site without one, or rebind it to another
    input line (equal odds).
 3. Readout: move one enzyme to another non-empty site without one.
+4. Timing (``ANMParams.shift_steps`` > 0): move one neuron's spike train by ±1..s steps as it
+   is decoded (:func:`shift_offsets`); the genome and the automaton are untouched.
 
 Randomness comes in as pre-drawn uniforms (a fixed number per neuron and cycle), so the kernel
 is deterministic and the generator's consumption does not depend on what was mutated.
@@ -21,6 +24,7 @@ from numba import njit
 
 __all__ = [
     "N_CLASSES",
+    "TIMING",
     "UNIFORMS_PER_NEURON",
     "apply_mask_flips",
     "breed",
@@ -28,10 +32,13 @@ __all__ = [
     "mutate_masks",
     "mutate_offspring",
     "mutate_population",
+    "n_classes",
+    "shift_offsets",
 ]
 
-N_CLASSES = 4
-CLASS_NAMES = ("MAP", "component type", "readin enzyme", "readout enzyme")
+N_CLASSES = 4  # the genome's classes
+TIMING = 4  # the fifth class, with ``shift_steps`` > 0
+CLASS_NAMES = ("MAP", "component type", "readin enzyme", "readout enzyme", "timing")
 UNIFORMS_PER_NEURON = 5  # [decide, a, b, c, spare]
 
 
@@ -153,7 +160,8 @@ def _site_word(s, g):
 def mutate_offspring(
     ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched, changed
 ):
-    """Mutate subnet s in class ``classes[s]`` (−1: leave it alone); mark ``touched``.
+    """Mutate subnet s in class ``classes[s]`` (−1, or the timing class: leave its genome
+    alone); mark ``touched``.
 
     ``uniforms`` is (S, M, UNIFORMS_PER_NEURON); each neuron is mutated with ``p_neuron``.
     ``changed`` (S, M, 4) uint64, unless it has no rows, receives for grids of at most 64
@@ -166,7 +174,7 @@ def mutate_offspring(
     g = ctype.shape[2]
     for s in range(n_sub):
         cls = classes[s]
-        if cls < 0:
+        if cls < 0 or cls >= N_CLASSES:
             continue
         for n in range(n_neu):
             u = uniforms[s, n]
@@ -279,6 +287,40 @@ def breed(
         touched,
         changed,
     )
+
+
+def n_classes(shift_steps: int) -> int:
+    """How many classes the copies cycle through: 4, or 5 with the timing class."""
+    return N_CLASSES + 1 if shift_steps > 0 else N_CLASSES
+
+
+@njit(cache=True, nogil=True)
+def shift_offsets(offsets, elite_offsets, classes, uniforms, p_neuron, steps, most):
+    """The timing class: every subnet's offsets (S, M) a copy of the elite's (M,), then in
+    each copy s of class :data:`TIMING` each neuron n with ``uniforms[s, n, 0] < p_neuron``
+    moves by 1 + ⌊u2 · steps⌋ steps (u2 = ``uniforms[s, n, 2]``, at most ``steps``), later if
+    u1 = ``uniforms[s, n, 1]`` < 0.5, earlier otherwise; offsets stay within ± ``most``.
+    The same uniforms as the genome's classes, which a timing copy does not use."""
+    n_sub, n_neu = offsets.shape
+    for s in range(n_sub):
+        for n in range(n_neu):
+            offsets[s, n] = elite_offsets[n]
+        if classes[s] != TIMING:
+            continue
+        for n in range(n_neu):
+            u = uniforms[s, n]
+            if u[0] >= p_neuron:
+                continue
+            step = int(u[2] * steps)
+            if step > steps - 1:
+                step = steps - 1
+            step += 1
+            off = offsets[s, n] + (step if u[1] < 0.5 else -step)
+            if off > most:
+                off = most
+            elif off < -most:
+                off = -most
+            offsets[s, n] = off
 
 
 def mask_draws(h: int, m: int, p_flip: float, rng: np.random.Generator):

@@ -18,6 +18,11 @@ if ``decide < p_neuron``, in its copy's class:
 3. **Readout enzyme**: ``u1`` picks an enzyme, ``u2`` a non-empty site without one to move it
    to.
 
+4. **Timing** (with ``shift_steps`` = s > 0; copy j then mutates class (j + cycle) mod 5): the
+   neuron's timing offset (its spike train moved that many steps as it is decoded) moves by
+   ``1 + pick(u2, s)`` steps, later if ``u1 < 0.5``, earlier otherwise, and stays within
+   ± ``shift_max`` (:func:`shift_offsets_reference`). Its genome is not changed.
+
 A move that has nothing to act on (no enzyme, no free site, a single input line) does nothing.
 
 **Masks** (the reference level, docs/model.md §6): every high-level neuron gets a copy of the
@@ -35,6 +40,7 @@ __all__ = [
     "mutate_neuron_reference",
     "mutate_population_reference",
     "pick",
+    "shift_offsets_reference",
 ]
 
 MAP, COMPONENT_TYPE, READIN, READOUT = range(4)
@@ -109,14 +115,15 @@ def mutate_neuron_reference(ctype, map_h, map_v, readin, readout, cls, u1, u2, u
 def mutate_population_reference(
     ctype, map_h, map_v, readin, readout, classes, uniforms, p_neuron, n_lines, touched
 ) -> None:
-    """Mutate subnet s in class ``classes[s]`` (−1: leave it alone) and mark ``touched``.
+    """Mutate subnet s in class ``classes[s]`` (−1, or the timing class 4: leave its genome
+    alone) and mark ``touched``.
 
     The arguments are those of :func:`anmrehab.anm.mutation.mutate_population`: the genome
     arrays (S, M, G, G), ``uniforms`` (S, M, 5) and ``touched`` (S, M) bool, all in place.
     """
     n_sub, n_neu = touched.shape
     for s in range(n_sub):
-        if classes[s] < 0:
+        if classes[s] < 0 or classes[s] == 4:
             continue
         for n in range(n_neu):
             decide, u1, u2, u3 = uniforms[s, n, :4]
@@ -137,3 +144,28 @@ def mutate_masks_reference(masks, best, p_flip, rng) -> None:
         if not flips[i].any():
             flips[i, forced[i]] = True
         masks[i] ^= flips[i]
+
+
+def shift_offsets_reference(
+    elite_offsets: np.ndarray,
+    classes: np.ndarray,
+    uniforms: np.ndarray,
+    p_neuron: float,
+    steps: int,
+    most: int,
+) -> np.ndarray:
+    """Every copy's (S, M) timing offsets: the elite's, moved in the copies of the timing
+    class (class 4) for each neuron with ``decide < p_neuron``."""
+    n_sub = classes.shape[0]
+    offsets = np.tile(np.asarray(elite_offsets, np.int64), (n_sub, 1))
+    for s in range(n_sub):
+        if classes[s] != 4:
+            continue
+        for n in range(offsets.shape[1]):
+            decide, u1, u2 = uniforms[s, n, 0], uniforms[s, n, 1], uniforms[s, n, 2]
+            if decide >= p_neuron:
+                continue
+            step = 1 + pick(u2, steps)
+            moved = offsets[s, n] + (step if u1 < 0.5 else -step)
+            offsets[s, n] = min(max(moved, -most), most)
+    return offsets

@@ -25,7 +25,7 @@ from typing import Literal
 from anmrehab.errors import OptionError
 from anmrehab.schema.base import Count, Real, Under, option, show, validated
 
-__all__ = ["LEGACY", "ANMParams", "random_neuron_chance"]
+__all__ = ["EARLIER", "LEGACY", "ANMParams", "random_neuron_chance"]
 
 #: The least chance that one random draw of a neuron's sites has enough non-empty sites for
 #: its enzymes: below it, making a population would take endless draws.
@@ -40,7 +40,20 @@ LEGACY = {
     "control_interp": "linear",
     "reference_block": None,
     "skip_repeats": False,
+    "decode_cells": "nearest",
+    "shift_steps": 0,
+    "shift_max": 8,
 }
+
+
+#: The fields whose defaults changed with the sample-and-hold decoding and the timing mutation
+#: (docs/learner-screen.md), at the values that reproduce the learner before them, run for run:
+#: ``ANMParams(**EARLIER)`` is the earlier default (docs/baselines.md).
+EARLIER = {"decode_cells": "nearest", "shift_steps": 0}
+#: Fields added after parameter digests and run keys were first recorded: left out of
+#: :meth:`ANMParams.key_dict` (and so of :meth:`ANMParams.digest`) while they hold their
+#: :data:`LEGACY` value, so that a setting that keeps them off keeps its digest.
+ADDED_LATER = ("decode_cells", "shift_steps", "shift_max")
 
 
 def _p(default, source: str, doc: str):
@@ -119,6 +132,16 @@ class ANMParams:
         "the window; empty cells interpolated). 'time' was chosen over 300 paired runs per "
         "setting; see docs/deviations.md, The decoding, chosen by measurement.",
     )
+    decode_cells: Literal["nearest", "cover"] = _p(
+        "cover",
+        "default",
+        "decode='time' only (the others ignore it): which cells an interval's value counts "
+        "in. 'nearest': the cell of the knot nearest its midpoint; 'cover': sample and hold, "
+        "the interval holds its value over [first spike, second spike + 1) and a control is "
+        "the duration-weighted mean of the values held in its nearest-knot region (the first "
+        "and last regions open-ended, so that the last cell is never empty). 'cover' chosen "
+        "over 20 seeds (docs/learner-screen.md).",
+    )
     n_controls: Count[2, 1000] = _p(
         8, "default", "Control points per output group for decode='controls' or 'time'."
     )
@@ -140,6 +163,17 @@ class ANMParams:
         "default",
         "Chance each neuron of a mutated copy is mutated (in one class). 0.6 measured better "
         "than 0.1, 0.2, 0.4 and 0.8 with the time-aligned decoding (docs/deviations.md).",
+    )
+    shift_steps: Count[0, 1000] = _p(
+        2,
+        "default",
+        "0: off. s > 0 adds a fifth mutation class, timing: each chosen neuron's spike train "
+        "is moved by ±1..s steps (equal odds of each sign and size) as it is decoded; the move "
+        "is the neuron's offset, kept with its genome, capped at ±shift_max. With it, copy j "
+        "mutates class (j + cycle) mod 5. 2 chosen over 20 seeds (docs/learner-screen.md).",
+    )
+    shift_max: Count[1, 100_000] = _p(
+        8, "default", "The largest timing offset (steps) a neuron can reach (shift_steps > 0)."
     )
     p_mask_flip: Real[0, 1] = _p(
         1 / 32, "default", "Chance each mask bit flips (at least one flips)."
@@ -168,6 +202,11 @@ class ANMParams:
 
     def __post_init__(self):
         """The rules between fields (each field's own bounds are checked before)."""
+        if self.shift_steps > self.shift_max:
+            raise OptionError(
+                f"ANMParams.shift_steps={self.shift_steps} moves a train farther in one step "
+                f"than shift_max={self.shift_max} lets it go; lower shift_steps or raise shift_max"
+            )
         cells = self.grid * self.grid
         for name in ("n_readin", "n_readout"):
             if getattr(self, name) > cells:
@@ -225,9 +264,17 @@ class ANMParams:
         kw.update(d)
         return cls(**kw)
 
+    def key_dict(self) -> dict:
+        """:meth:`to_dict` without the fields of :data:`ADDED_LATER` that hold their
+        :data:`LEGACY` value (a run's identity, as recorded before they existed)."""
+        return {
+            k: v for k, v in self.to_dict().items() if not (k in ADDED_LATER and v == LEGACY[k])
+        }
+
     def digest(self) -> str:
-        """A short, stable hash of the parameters (recorded in checkpoints and results)."""
-        blob = json.dumps(self.to_dict(), sort_keys=True).encode()
+        """A short, stable hash of the parameters (recorded in checkpoints and results);
+        :meth:`key_dict`'s, so the earlier settings keep their digests."""
+        blob = json.dumps(self.key_dict(), sort_keys=True).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
 
     def diff(self, other: ANMParams) -> dict:

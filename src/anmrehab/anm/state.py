@@ -38,6 +38,18 @@ class ANMState:
     history_fitness: list[float] = field(default_factory=list)
     history_level: list[str] = field(default_factory=list)
     carry_over: list[tuple[int, float]] = field(default_factory=list)  # (cycle, DTW) per switch
+    # the timing offsets (steps each neuron's train is moved as it is decoded; docs/model.md
+    # §6): (S, M) and the elite's (M,) int64; None: all 0 (ANM fills them in)
+    offset: np.ndarray | None = None
+    elite_offset: np.ndarray | None = None
+
+    def fill_offsets(self) -> None:
+        """Zero offsets where none are held (a state made without them)."""
+        s, m = self.raster.shape[:2]
+        if self.offset is None:
+            self.offset = np.zeros((s, m), np.int64)
+        if self.elite_offset is None:
+            self.elite_offset = np.zeros(m, np.int64)
 
 
 def level_of(cycle: int, block: int, reference_block: int | None = None) -> str:

@@ -374,7 +374,7 @@ def resume_run(
         tgt,
         name=Path(meta["target"]).stem,
         warn=False,
-        output_range=meta.get("output_range"),  # absent: written before ranges existed
+        output_range=meta.get("output_range", "bounds"),  # absent: written before ranges
     )
     check_fits(params, task)
     anm = ANM.load(out / CHECKPOINT, task, params)

@@ -29,6 +29,7 @@ from anmrehab.errors import OptionError, ShapeError, TrajectoryError
 from anmrehab.metrics import best_constant_dtw, check_dtw_range, dtw3
 
 __all__ = [
+    "CARTESIAN_RANGE",
     "OUTPUT_RANGES",
     "ArmTask",
     "CartesianTask",
@@ -63,6 +64,15 @@ def _bounds(b, name: str) -> np.ndarray:
             )
     return arr
 
+
+#: The output range a Cartesian task gets where none is given: by ``learn --task cartesian``
+#: (:func:`make_task`), the Toronto experiments and every run of the experiments' framework,
+#: the patient plan and :func:`anmrehab.rehab.progressive.run_progressive` (a chain resolves it
+#: once over all of its trajectories). A box around input and target, 10 % margin, that also
+#: normalises the input: chosen over the dataset's box, a class box, a residual and a box
+#: without the input by docs/learner-screen.md. ``CartesianTask`` itself defaults to
+#: ``"bounds"`` (its given box), the range of every result made before this one.
+CARTESIAN_RANGE = "around+in"
 
 #: The kinds of :class:`OutputRange`.
 OUTPUT_RANGES = ("bounds", "box", "around", "residual")
@@ -436,8 +446,10 @@ def make_task(
     """Build an ``"arm"`` or ``"cartesian"`` task. Cartesian bounds default to a box around
     the input and target with a 10 % margin (pass the dataset's bounds to keep transfer
     consistent across tasks). ``output_range`` (:class:`OutputRange` or its short form, e.g.
-    ``"residual:0.1"``) applies to Cartesian tasks; an arm's outputs always span its motors'
-    working ranges."""
+    ``"residual:0.1"``; None: :data:`CARTESIAN_RANGE`) applies to Cartesian tasks; an arm's
+    outputs always span its motors' working ranges."""
+    if output_range is None:
+        output_range = CARTESIAN_RANGE if kind == "cartesian" else "bounds"
     rng_ = OutputRange.parse(output_range)
     if kind == "arm":
         if rng_.kind != "bounds":

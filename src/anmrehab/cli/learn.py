@@ -39,9 +39,10 @@ NEEDED = "Required, unless --resume."
     "output_range",
     metavar="RANGE",
     default=None,
-    help="Cartesian task only: where the outputs may lie. bounds (a box around input and "
-    "target, 10 %% margin; the default), box:LX,LY,LZ,HX,HY,HZ (metres), around:MARGIN, or "
-    "residual:R (the input plus a residual within ±R m). See docs/model.md §5.",
+    help="Cartesian task only: where the outputs may lie. around+in (the default: a box "
+    "around input and target, 10 %% margin, that also normalises the input), bounds (the "
+    "input's box), box:LX,LY,LZ,HX,HY,HZ (metres), around:MARGIN, or residual:R (the input "
+    "plus a residual within ±R m). See docs/model.md §5.",
 )
 @click.option("--cycles", type=click.IntRange(**bounds("--cycles")), default=600, show_default=True)
 @click.option(

@@ -26,19 +26,32 @@ from anmrehab.rehab.progressive import (
     stage_names,
     stage_weights,
 )
-from anmrehab.tasks import CartesianTask
+from anmrehab.tasks import CARTESIAN_RANGE, CartesianTask, OutputRange
 
-__all__ = ["budgets", "learn_stages", "warm_start_task"]
+__all__ = ["budgets", "learn_stages", "plan_range", "warm_start_task"]
+
+
+def plan_range(source: PlanSource) -> OutputRange:
+    """The plan's output range (:data:`~anmrehab.tasks.CARTESIAN_RANGE`), resolved once over
+    the warm start's and the patient's movements and the healthy target (every stage's target
+    lies between the last two), so that the warm start and every stage share it."""
+    trajs = [
+        source.healthy_compensatory.points,
+        source.healthy_normal.points,
+        source.patient_movement.points,
+    ]
+    return OutputRange.parse(CARTESIAN_RANGE).resolve(trajs)
 
 
 def warm_start_task(source: PlanSource, bounds: np.ndarray) -> CartesianTask:
     """The warm start's task: the matched healthy participant's compensatory movement to
-    their normal one, with the plan's bounds."""
+    their normal one, with the plan's bounds and range."""
     return CartesianTask(
         source.healthy_compensatory.points,
         source.healthy_normal.points,
         bounds,
         name=f"warm start {source.healthy}",
+        output_range=plan_range(source),
     )
 
 
@@ -97,7 +110,13 @@ def learn_stages(
             inp, inp_name = stages[-1].learned, f"{stages[-1].name} learned"
         elif j > 0 and request.stage_input == "previous_target":
             inp, inp_name = stages[-1].target, stages[-1].name
-        task = CartesianTask(inp, tgt, bounds, name=f"{source.patient}_{source.task}/{names[j]}")
+        task = CartesianTask(
+            inp,
+            tgt,
+            bounds,
+            name=f"{source.patient}_{source.task}/{names[j]}",
+            output_range=plan_range(source),
+        )
         leg = chain.learn(task, stage_budget, on(f"stage {j + 1} of {len(targets)} ({names[j]})"))
         stages.append(
             StageResult(

@@ -39,7 +39,7 @@ import numpy as np
 from anmrehab.anm import ANM, ANMParams
 from anmrehab.data.trajectory import validate_points
 from anmrehab.errors import OptionError, ShapeError
-from anmrehab.tasks import CartesianTask
+from anmrehab.tasks import CARTESIAN_RANGE, CartesianTask, OutputRange
 
 __all__ = [
     "STAGE_INPUTS",
@@ -288,6 +288,7 @@ def run_progressive(
     anm: ANM | None = None,
     name: str = "progressive",
     callback: Callable[[ANM], object] | None = None,
+    output_range: OutputRange | str = CARTESIAN_RANGE,
 ) -> ProgressiveResult:
     """Learn the K + 1 stages from ``compensatory`` towards ``normal`` on one ANM.
 
@@ -297,6 +298,9 @@ def run_progressive(
     :class:`StopRule` applied to every stage. The first stage starts from scratch (a new ANM
     with ``params`` and ``rng`` or ``seed``) unless ``anm`` is given: then it continues from
     that learner's state (transfer learning), and its carry-over DTW is recorded too.
+    ``output_range`` (:class:`~anmrehab.tasks.OutputRange`) is resolved once over the
+    compensatory and normal movements (every stage's target lies between them), so that every
+    stage has the same range.
     """
     k = _check_k(k)
     if stage_input not in STAGE_INPUTS:
@@ -323,6 +327,7 @@ def run_progressive(
     targets = interpolate_stages(comp, normal, k)
     names = stage_names(k)
     weights = stage_weights(k)
+    chain_range = OutputRange.parse(output_range).resolve([comp, np.asarray(normal, float)])
     stages: list[StageResult] = []
     inp, inp_name = comp, "compensatory"
     for j in range(n_stages):
@@ -332,7 +337,9 @@ def run_progressive(
                 inp, inp_name = prev.learned, f"{prev.name} learned"
             elif stage_input == "previous_target":
                 inp, inp_name = prev.target, prev.name
-        task = CartesianTask(inp, targets[j], b, name=f"{name}/{names[j]}")
+        task = CartesianTask(
+            inp, targets[j], b, name=f"{name}/{names[j]}", output_range=chain_range
+        )
         if anm is None:
             if rng is None and seed is None:
                 raise OptionError("run_progressive: give rng or seed (or a learner to continue)")

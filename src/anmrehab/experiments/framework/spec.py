@@ -33,6 +33,7 @@ import numpy as np
 from anmrehab.anm import ANMParams
 from anmrehab.errors import OptionError
 from anmrehab.rehab.progressive import StopRule
+from anmrehab.tasks import CARTESIAN_RANGE, OutputRange
 
 __all__ = [
     "ENGINES",
@@ -127,8 +128,12 @@ class RunSpec:
     bounds: Points | None = None  # (2, 3) fixed bounds of a cartesian task
     trajectories: tuple[tuple[str, Points], ...] = ()  # the spec's own named trajectories
     stream: str = ""  # "" means "<experiment>/<key>"
+    # a cartesian task's output range (anmrehab.tasks.OutputRange), resolved once over the
+    # trajectories its stages name, so that every stage of the run has the same range
+    output_range: str = CARTESIAN_RANGE
 
     def __post_init__(self):
+        OutputRange.parse(self.output_range)  # a clear error for a bad range
         if not self.stages:
             raise OptionError(f"run {self.experiment}/{self.key}: no stages")
         if self.engine not in ENGINES:
@@ -200,6 +205,7 @@ class RunSpec:
             "learner": self.learner,
             "options": json.loads(self.options),
             "bounds": None if self.bounds is None else [list(b) for b in self.bounds],
+            **({"output_range": self.output_range} if self.task == "cartesian" else {}),
             "trajectories": {n: traj(pts) for n, pts in self.trajectories},
             "stages": [st.to_dict() for st in self.stages],
             "params": self.params.to_dict(),

@@ -23,7 +23,7 @@ import numpy as np
 from anmrehab.errors import OptionError
 from anmrehab.experiments.framework.spec import PREVIOUS, RunSpec
 from anmrehab.experiments.world import movements as world
-from anmrehab.tasks import ArmTask, CartesianTask
+from anmrehab.tasks import ArmTask, CartesianTask, OutputRange
 
 __all__ = ["FACTORIES", "TaskFactory", "make_task", "resolve"]
 
@@ -44,7 +44,22 @@ def _arm(spec: RunSpec, inp, tgt, name: str):
 def _cartesian(spec: RunSpec, inp, tgt, name: str):
     if spec.bounds is None:
         raise OptionError(f"run {spec.name}: a cartesian task needs the spec's bounds")
-    return CartesianTask(inp, tgt, np.array(spec.bounds, dtype=np.float64), name=name)
+    return CartesianTask(
+        inp,
+        tgt,
+        np.array(spec.bounds, dtype=np.float64),
+        name=name,
+        output_range=run_range(spec, inp, tgt),
+    )
+
+
+def run_range(spec: RunSpec, inp, tgt) -> OutputRange:
+    """The run's output range, the same for each of its stages: ``spec.output_range``
+    resolved over every trajectory of the spec that a stage names (the stage's own input and
+    target besides, for a factory's trajectories)."""
+    named = {n for st in spec.stages for n in (st.input, st.target)} - {PREVIOUS}
+    trajs = [p for n in sorted(named) if (p := spec.trajectory(n)) is not None]
+    return OutputRange.parse(spec.output_range).resolve([*trajs, inp, tgt])
 
 
 #: Task factories by name (``RunSpec.task``).

@@ -23,6 +23,7 @@ from anmrehab.plan.request.schema import settings
 from anmrehab.rehab.progressive import StopRule
 from anmrehab.schema.base import Above, Count, Text, option
 from anmrehab.schema.limits import LIMITS
+from anmrehab.tasks import CARTESIAN_RANGE
 
 __all__ = ["BOUNDS_SCOPES", "WARM_STARTS", "PlanRequest", "RecordingsSource", "TRSPSource"]
 
@@ -147,4 +148,6 @@ class PlanRequest:
             "replay": self.replay,
             "metric": self.metric,
             "bounds_scope": self.bounds_scope,
+            # every stage's range: this, resolved once over the plan's movements
+            "output_range": CARTESIAN_RANGE,
         }

@@ -45,6 +45,7 @@ from anmrehab.experiments.toronto.runs import (
     ADAPTIVE,
     ADAPTIVE_TABLES,
     cartesian_spec,
+    cluster_range,
     comp,
     norm,
     rep_key,
@@ -73,6 +74,7 @@ def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunS
                 stages.append(Stage(comp(m), norm(m), n, after=0, label=m))
             rep_traj = {comp(rep): td.compensatory[rep], norm(rep): td.normal[rep]}
             rep_only = [Stage(comp(rep), norm(rep), n, label=rep)]
+            rng_ = cluster_range(td, rep)
             for s in seeds:
                 out.append(
                     cartesian_spec(
@@ -84,6 +86,7 @@ def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunS
                         traj,
                         stages,
                         stream=stream(task, rep),
+                        output_range=rng_,
                     )
                 )
                 out.append(
@@ -96,6 +99,7 @@ def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunS
                         rep_traj,
                         rep_only,
                         stream=stream(task, rep),
+                        output_range=rng_,
                     )
                 )
                 for m in members:
@@ -109,6 +113,7 @@ def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunS
                             {comp(m): td.compensatory[m], norm(m): td.normal[m]},
                             [Stage(comp(m), norm(m), 2 * n, label=m)],
                             stream=stream(task, m),
+                            output_range=rng_,
                         )
                     )
     return out

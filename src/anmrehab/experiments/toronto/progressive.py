@@ -51,6 +51,7 @@ from anmrehab.experiments.toronto.runs import (
     PROGRESSIVE,
     PROGRESSIVE_TABLES,
     cartesian_spec,
+    cluster_range,
     comp,
     keys_as_text,
     norm,
@@ -101,6 +102,7 @@ def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunS
         for _, rep in representatives(data, task):
             traj = {comp(rep): td.compensatory[rep], norm(rep): td.normal[rep]}
             direct = [Stage(comp(rep), norm(rep), scale.direct_cycles, label="direct")]
+            rng_ = cluster_range(td, rep)
             chains = {
                 (si, mode): progressive_stages(rep, td, k, si, budget, stop)
                 for si in scale.stage_inputs
@@ -120,6 +122,7 @@ def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunS
                         traj,
                         direct,
                         stream=stream(task, rep),
+                        output_range=rng_,
                     )
                 )
                 for (si, mode), (stages, paths) in chains.items():
@@ -133,6 +136,7 @@ def specs(data: TorontoData, scale: TorontoScale, seeds: list[int]) -> list[RunS
                             {**traj, **paths},
                             stages,
                             stream=stream(task, rep),
+                            output_range=rng_,
                         )
                     )
     return out

@@ -15,6 +15,7 @@ import pandas as pd
 
 from anmrehab.anm import ANMParams
 from anmrehab.experiments.framework.spec import RunSpec, as_points
+from anmrehab.tasks import CARTESIAN_RANGE, OutputRange
 
 __all__ = [
     "ADAPTIVE",
@@ -81,9 +82,11 @@ def cartesian_spec(
     stages,
     *,
     stream: str,
+    output_range: str = CARTESIAN_RANGE,
 ) -> RunSpec:
     """A run of ``stages`` on Cartesian tasks over the named ``trajectories`` (N, 3 arrays)
-    with fixed ``bounds`` (2, 3)."""
+    with fixed ``bounds`` (2, 3) and ``output_range`` (resolved over the run's trajectories
+    unless it is already a box: see :func:`cluster_range`)."""
     return RunSpec(
         experiment,
         key,
@@ -94,7 +97,18 @@ def cartesian_spec(
         bounds=as_points(bounds),
         trajectories=tuple((n, as_points(p)) for n, p in trajectories.items()),
         stream=stream,
+        output_range=output_range,
     )
+
+
+def cluster_range(td, rep: str) -> str:
+    """The output range every run of ``rep``'s cluster shares (its adaptive chain, the
+    members' runs from scratch, the representative's direct and progressive runs, so that
+    paired runs learn the same tasks): :data:`~anmrehab.tasks.CARTESIAN_RANGE` resolved over
+    the compensatory and normal movements of the representative and its members."""
+    members = next((mem for r, mem in td.members().values() if r == rep), [])
+    trajs = [a for p in (rep, *members) for a in (td.compensatory[p], td.normal[p])]
+    return str(OutputRange.parse(CARTESIAN_RANGE).resolve(trajs))
 
 
 def win_counts(frame: pd.DataFrame, keys: list[str], cols: list[str], summ: pd.DataFrame) -> None:

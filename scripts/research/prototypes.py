@@ -272,7 +272,8 @@ class XDecoder:
         self.silent_rest = params.silent == "rest"
         self.weights = np.ascontiguousarray(control_weights(params, self.n_out))
 
-    def __call__(self, raster, mask, out=None):
+    def __call__(self, raster, mask, out=None, offsets=None):
+        # (the product's timing offsets are always 0 here: xanm keeps its own, x_offset)
         if out is None:
             out = np.empty((self.n_groups, self.n_out))
         _decode_x(

@@ -76,7 +76,7 @@ class ANM:
         self._elite_out: np.ndarray | None = None  # the elite's output under the best mask
         self._outs: np.ndarray | None = None  # the candidates' outputs of the last cycle
         self._same: np.ndarray | None = None
-        self._classes: list[np.ndarray] = []  # the class each copy mutates, by cycle mod 4
+        self._classes: list[np.ndarray] = []  # the class each copy mutates, by cycle mod 4 (5)
         self._touched = np.zeros((0, 0), np.bool_)
         self._differs_known = False  # the Automaton knows which trains differ from the elite's
         self._stale = np.zeros((0, 0), np.bool_)  # subnets' neurons that differ from the elite

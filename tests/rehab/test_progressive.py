@@ -19,7 +19,7 @@ from anmrehab.rehab.progressive import (
     stage_names,
     stage_weights,
 )
-from anmrehab.tasks import CartesianTask
+from anmrehab.tasks import CARTESIAN_RANGE, CartesianTask, OutputRange
 
 SMALL = ANMParams(n_subnets=4, neurons_per_subnet=9, n_high_level=4, block=4)
 
@@ -128,11 +128,13 @@ def test_staged_learning_records_carry_over_and_inputs(stage_input):
 
 def test_carry_over_equals_the_elite_on_the_new_task():
     res = _run("compensatory")
-    # replay: the same learner after stage 1, switched by hand, gives the same carry-over
-    anm = ANM(CartesianTask(COMP, interpolate_stages(COMP, NORMAL, 2)[0], BOUNDS), SMALL,
-              seed=3)  # fmt: skip
+    # replay: the same learner after stage 1, switched by hand, gives the same carry-over;
+    # every stage has the run's one range, the default resolved over both movements
+    rng_ = OutputRange.parse(CARTESIAN_RANGE).resolve([COMP, NORMAL])
+    stages = interpolate_stages(COMP, NORMAL, 2)
+    anm = ANM(CartesianTask(COMP, stages[0], BOUNDS, output_range=rng_), SMALL, seed=3)
     anm.run(4)
-    carry = anm.set_task(CartesianTask(COMP, interpolate_stages(COMP, NORMAL, 2)[1], BOUNDS))
+    carry = anm.set_task(CartesianTask(COMP, stages[1], BOUNDS, output_range=rng_))
     assert carry == res.stages[1].carry_over
 
 

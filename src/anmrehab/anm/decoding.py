@@ -29,8 +29,9 @@ With ``decode_cells="cover"`` (``decode="time"`` only; docs/model.md §5) the ce
 r − l + 1 steps [l, r + 1), and control i is the mean of the values held in knot i's region
 (the steps nearer knot i than any other, [(i − ½) w, (i + ½) w) with w = (T − 1) / (K − 1); the
 first region open to the left, the last to the right), each weighted by how long it holds
-there. The last cell is then never empty (the last interval holds to its second spike), and
-a long interval counts in every cell it spans.
+there. A long interval then counts in every cell it spans, and the first cell is rarely
+empty; the last is empty whenever the group's last spike comes before its region (as it
+mostly does: neurons fall silent in the tail), and then holds its neighbour's value.
 
 **Timing offsets** (``shift_steps`` > 0, the timing mutation of docs/model.md §6): each neuron
 n has an offset d_n; its spike at step t is decoded at step t + d_n (spikes moved out of the

@@ -139,8 +139,7 @@ class ANMParams:
         "in. 'nearest': the cell of the knot nearest its midpoint; 'cover': sample and hold, "
         "the interval holds its value over [first spike, second spike + 1) and a control is "
         "the duration-weighted mean of the values held in its nearest-knot region (the first "
-        "and last regions open-ended, so that the last cell is never empty). 'cover' chosen "
-        "over 20 seeds (docs/learner-screen.md).",
+        "and last regions open-ended). 'cover' chosen over 20 seeds (docs/learner-screen.md).",
     )
     n_controls: Count[2, 1000] = _p(
         8, "default", "Control points per output group for decode='controls' or 'time'."

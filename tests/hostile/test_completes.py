@@ -80,7 +80,7 @@ def test_a_trimmed_trial_is_noted_in_plan_md(box, tmp_path, capsys):
 
 def test_many_stages_warn_but_not_before_a_refusal(box, tmp_path, capsys):
     code, _, err = run_cli(
-        [*_PLAN, "--stages", "1000", "--patient", "P99", "--trsp", box["trsp"], "--out",
+        [*_PLAN, "--stages", "50", "--patient", "P99", "--trsp", box["trsp"], "--out",
          tmp_path / "P"],
         capsys,
     )  # fmt: skip

@@ -44,7 +44,7 @@ def test_time_decoding_places_intervals_at_their_midpoints():
     # 68 (midpoint 46 → 46/99 = 0.46 → knot 0, t = 1 → value 40),
     # 19 (midpoint 89.5 → knot 1, t = 19/24).
     raster = _raster([[0, 12], [80, 99], [], []], 100)
-    out = both(raster, 5, decode="time", n_controls=2, silent="rest")
+    out = both(raster, 5, decode="time", decode_cells="nearest", n_controls=2, silent="rest")
     c0, c1 = (15.0 + 40.0) / 2, value(19 / 24)
     assert out[0] == pytest.approx(c0 + (c1 - c0) * np.linspace(0, 1, 5))
     assert out[1] == pytest.approx(np.zeros(5))  # group 1 is silent: its rest value
@@ -56,7 +56,7 @@ def test_time_decoding_holds_the_end_cells():
     # 10 (midpoint 75 → knot 3). No midpoint is nearest knot 0 or 4: those cells are empty
     # and hold their neighbour's value.
     raster = _raster([[20, 30], [70, 80], [], []], 101)
-    out = both(raster, 9, decode="time", n_controls=5)
+    out = both(raster, 9, decode="time", decode_cells="nearest", n_controls=5)
     v = value(10 / 24)
     ctrl = np.array([v, v, 40.0, v, v])
     assert out[0] == pytest.approx(np.interp(np.linspace(0, 1, 9), np.linspace(0, 1, 5), ctrl))
@@ -67,11 +67,11 @@ def test_time_decoding_interpolates_empty_interior_cells():
     # t = 1 → 40) and 2 (midpoint 99). With K = 3 knots (0, 50, 100) every cell is full.
     raster = _raster([[0, 2], [98, 100], [], []], 101)
     v = value(2 / 24)
-    out = both(raster, 3, decode="time", n_controls=3)
+    out = both(raster, 3, decode="time", decode_cells="nearest", n_controls=3)
     assert out[0] == pytest.approx([v, 40.0, v])
     # With K = 5 (knots 0, 25, 50, 75, 100) cells 1 and 3 are empty and take the linear
     # interpolation of their neighbours.
-    out = both(raster, 5, decode="time", n_controls=5)
+    out = both(raster, 5, decode="time", decode_cells="nearest", n_controls=5)
     assert out[0] == pytest.approx([v, (v + 40) / 2, 40.0, (v + 40) / 2, v])
 
 

@@ -47,9 +47,10 @@ LEGACY = {
 
 
 #: The fields whose defaults changed with the sample-and-hold decoding and the timing mutation
+#: (and the mutation rate, re-chosen with them)
 #: (docs/learner-screen.md), at the values that reproduce the learner before them, run for run:
 #: ``ANMParams(**EARLIER)`` is the earlier default (docs/baselines.md).
-EARLIER = {"decode_cells": "nearest", "shift_steps": 0}
+EARLIER = {"decode_cells": "nearest", "shift_steps": 0, "p_neuron_mutation": 0.6}
 #: Fields added after parameter digests and run keys were first recorded: left out of
 #: :meth:`ANMParams.key_dict` (and so of :meth:`ANMParams.digest`) while they hold their
 #: :data:`LEGACY` value, so that a setting that keeps them off keeps its digest.
@@ -158,10 +159,11 @@ class ANMParams:
 
     # --- docs/model.md §6-7 evolution
     p_neuron_mutation: Real[0, 1] = _p(
-        0.6,
+        0.4,
         "default",
-        "Chance each neuron of a mutated copy is mutated (in one class). 0.6 measured better "
-        "than 0.1, 0.2, 0.4 and 0.8 with the time-aligned decoding (docs/deviations.md).",
+        "Chance each neuron of a mutated copy is mutated (in one class). 0.4 measured better "
+        "than 0.6 with the sample-and-hold cells and the timing class over 20 seeds "
+        "(docs/learner-screen.md); 0.6 was better with nearest-knot cells (docs/deviations.md).",
     )
     shift_steps: Count[0, 1000] = _p(
         2,

@@ -30,7 +30,8 @@ initial population: random neurons           uniform random control points in [0
 
 ``p_gene`` is the ANM's mutation rate at the time the GA was written. When the ANM's default
 moved to 0.6 (with its time-aligned decoding, ``docs/deviations.md``) the GA kept 0.4, so that
-tuning the ANM never changes its baseline.
+tuning the ANM never changes its baseline (the ANM's is 0.4 again since
+``docs/learner-screen.md``).
 
 It re-evaluates the unmutated copy of the elite each generation (one of the 8 evaluations), as
 the ANM did before ``skip_repeats``; the GA was written that way and is kept that way

@@ -1,0 +1,351 @@
+"""Learning cycles per second, this tree against a reference revision, in one run.
+
+The reference (``--reference``, default ``3d3ec64``: the code before the learner's speed work)
+is checked out into a temporary ``git worktree`` (removed afterwards). Each side runs in fresh
+child processes of this script, with ``PYTHONPATH`` pointing at that side's ``src/`` (so each
+side keeps numba's cache beside its own sources), pinned to one core (as
+``benchmarks/bench_anm.py`` is). Both sides are warmed first (numba compiles or loads its
+cache), then the timed children alternate A/B, B/A, A/B, … for ``--repeats`` rounds. A child
+learns each task with the default :class:`~anmrehab.anm.ANMParams` (the paper's configuration:
+8 subnets × 32 neurons, 8 × 8 grids) from seed 1 for ``--cycles`` cycles and times ``run()``
+(building the learner is not timed, as in ``bench_anm.py``):
+
+- ``arm``: the 50-point Artificial World task of ``bench_anm.py`` (shrug, swing, side-lift,
+  up-lift; motors 1–4 → forward kinematics → DTW);
+- ``cartesian``: a Toronto-like task: 30 points (as the TRSP tasks are resampled), outputs
+  x, y, z scored by DTW, fixed dataset-style bounds, 33 neurons per subnet (three output
+  groups need a multiple of 3, as in the Toronto experiments).
+
+It reports the best and the median cycles/s per side and their ratio, and checks that both
+sides give the same run for the same seed: every cycle's best DTW (by its exact bits), the
+levels, the elite's genome and spike trains, the masks, the generator's state and the learned
+output, hashed. With ``--profile`` (or when the arm task's ratio is under 3×) it adds, per
+side, where a cycle's time goes (cProfile over the arm task, grouped by stage: each function's
+own time, a numba kernel's included).
+
+    python benchmarks/bench_speedup.py                      # 3,000 cycles, 5 rounds
+    python benchmarks/bench_speedup.py --cycles 500 --repeats 2 --profile   # a quick check
+
+Times are wall-clock on one core; on a shared machine the best of the repeats measures the
+learner and the slower ones its neighbours, so the ratio of the bests is the headline and the
+ratio of the medians stands beside it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TASKS = ("arm", "cartesian")
+
+# ----------------------------------------------------------------------------- the child
+
+
+def _pin_one_core() -> str:
+    try:
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+        return "pinned to one core"
+    except (AttributeError, OSError):
+        return "not pinned"
+
+
+def _task(name: str):
+    import numpy as np
+
+    from anmrehab.arm.movements import world_trajectory
+    from anmrehab.tasks import ArmTask, CartesianTask
+
+    if name == "arm":
+        tr = world_trajectory(("shrug", "swing", "side-lift", "up-lift"))
+        return ArmTask(tr.points, tr.points, name=tr.name)
+    t = np.linspace(0.0, 1.0, 30)
+    inp = np.stack([0.3 * np.sin(np.pi * t), 0.1 * t, 0.05 * np.cos(3 * t)], axis=1)
+    tgt = np.stack([0.25 * np.sin(np.pi * t + 0.4), 0.15 * t**2, 0.05 * np.cos(2 * t)], axis=1)
+    bounds = np.array([[-0.5, -0.3, -0.3], [0.5, 0.5, 0.3]])
+    return CartesianTask(inp, tgt, bounds, name="toronto-like")
+
+
+def _params(name: str):
+    from anmrehab.anm import ANMParams
+
+    # three output groups need a multiple of 3 neurons (the Toronto experiments use 33)
+    return ANMParams() if name == "arm" else ANMParams(neurons_per_subnet=33)
+
+
+def _digest(anm) -> str:
+    """SHA-256 (20 hex digits) of what a run learned; the fields both revisions have."""
+    import numpy as np
+
+    st, h = anm.state, hashlib.sha256()
+
+    def put(name, value):
+        h.update(name.encode())
+        if isinstance(value, np.ndarray):
+            a = np.ascontiguousarray(value)
+            h.update(f"{a.dtype}{a.shape}".encode() + a.tobytes())
+        else:
+            h.update(json.dumps(value, sort_keys=True, default=str).encode())
+
+    put("history", [float(x).hex() for x in st.history_fitness])
+    put("levels", list(st.history_level))
+    put("elite_fitness", float(st.elite_fitness).hex())
+    for f, a in zip(("ctype", "map_h", "map_v", "readin", "readout"), st.elite.arrays()):
+        put(f"elite.{f}", a)
+    put("elite_raster", st.elite_raster)
+    put("raster", st.raster)
+    put("masks", st.masks)
+    put("mask", st.mask)
+    put("rng", st.rng.bit_generator.state)
+    put("output", np.asarray(anm.best_output(), np.float64))
+    return h.hexdigest()[:20]
+
+
+_STAGES = (  # (module file names, stage); a function's own time goes to its module's stage
+    (("cytoskeleton.py", "cytoskeleton_bits.py", "incremental.py", "simulation.py"),
+     "cellular automaton"),
+    (("decoder.py", "encoding.py", "decoding.py"), "decoding spikes to sequences"),
+    (("tasks.py", "dtw.py", "kinematics.py"), "arm kinematics + DTW (task.fitness)"),
+    (("mutation.py",), "mutation (genomes and masks)"),
+)  # fmt: skip
+_REST = "everything else (evolution.py's Python, NumPy calls, copies)"
+
+
+def _profile(cycles: int) -> dict:
+    import cProfile
+    import pstats
+
+    from anmrehab.anm import ANM, ANMParams
+
+    anm = ANM(_task("arm"), ANMParams(), seed=2)
+    prof = cProfile.Profile()
+    prof.enable()
+    anm.run(cycles)
+    prof.disable()
+    shares: dict[str, float] = {label: 0.0 for _, label in _STAGES}
+    shares[_REST] = 0.0
+    top = []
+    for (file, _line, fn), (_cc, ncalls, tottime, *_) in pstats.Stats(prof).stats.items():
+        base = os.path.basename(file)
+        label = next((lab for files, lab in _STAGES if base in files), _REST)
+        shares[label] += tottime
+        top.append((tottime, f"{base}:{fn}", ncalls))
+    total = sum(shares.values())
+    top.sort(reverse=True)
+    return {
+        "cycles": cycles,
+        "profiled_s": total,
+        "shares": {k: v / total for k, v in shares.items()},
+        "top": [
+            {"function": name, "share": t / total, "calls_per_cycle": n / cycles}
+            for t, name, n in top[:8]
+        ],
+    }
+
+
+def child(cycles: int, profile: bool) -> dict:
+    """One side's measurement (run with that side's ``src`` on ``PYTHONPATH``)."""
+    pinned = _pin_one_core()
+    import anmrehab
+    from anmrehab.anm import ANM
+
+    out = {"anmrehab": anmrehab.__file__, "affinity": pinned, "tasks": {}}
+    for name in TASKS:
+        task = _task(name)
+        ANM(task, _params(name), seed=0).run(40)  # compile or load every kernel
+        anm = ANM(task, _params(name), seed=1)
+        t0 = time.perf_counter()
+        anm.run(cycles)
+        wall = time.perf_counter() - t0
+        out["tasks"][name] = {
+            "wall_s": wall,
+            "cycles_per_s": cycles / wall,
+            "final_dtw": float(anm.state.elite_fitness),
+            "digest": _digest(anm),
+        }
+    if profile:
+        out["profile"] = _profile(min(cycles, 2000))
+    return out
+
+
+# ----------------------------------------------------------------------------- the parent
+
+
+def _run_child(src: Path, cycles: int, profile: bool = False) -> dict:
+    env = dict(os.environ, PYTHONPATH=str(src), NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    env.pop("NUMBA_CACHE_DIR", None)  # numba's cache beside each side's own sources
+    argv = [sys.executable, __file__, "--child", "--cycles", str(cycles)]
+    if profile:
+        argv.append("--profile")
+    res = subprocess.run(argv, env=env, capture_output=True, text=True, cwd=src.parent)
+    if res.returncode != 0:
+        sys.exit(f"the child on {src} failed:\n{res.stderr}")
+    got = json.loads(res.stdout.strip().splitlines()[-1])
+    if not Path(got["anmrehab"]).resolve().is_relative_to(src.resolve()):
+        sys.exit(f"the child imported {got['anmrehab']}, not the code under {src}")
+    return got
+
+
+def _worktree(reference: str, where: Path) -> None:
+    subprocess.run(
+        ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(where), reference],
+        check=True,
+        capture_output=True,
+    )
+
+
+def _remove_worktree(where: Path) -> None:
+    subprocess.run(
+        ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(where)], capture_output=True
+    )
+    subprocess.run(["git", "-C", str(ROOT), "worktree", "prune"], capture_output=True)
+
+
+def _summary(runs: list[dict], name: str) -> dict:
+    rates = [r["tasks"][name]["cycles_per_s"] for r in runs]
+    return {"best": max(rates), "median": statistics.median(rates), "all": rates}
+
+
+def _print_profile(side: str, prof: dict) -> None:
+    print(f"\nwhere a cycle's time goes, {side} (cProfile, arm task, {prof['cycles']} cycles):")
+    for label, share in prof["shares"].items():
+        print(f"  {share * 100:5.1f} %  {label}")
+    print("  largest single functions (own time):")
+    for t in prof["top"]:
+        print(
+            f"    {t['share'] * 100:5.1f} %  {t['function']} "
+            f"({t['calls_per_cycle']:.2f} calls per cycle)"
+        )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reference", default="3d3ec64", help="git revision to compare with")
+    ap.add_argument("--cycles", type=int, default=3000)
+    ap.add_argument("--repeats", type=int, default=5, help="rounds of one run per side")
+    ap.add_argument("--profile", action="store_true", help="profile both sides by stage")
+    ap.add_argument("--json", default=None)
+    ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.child:
+        print(json.dumps(child(a.cycles, a.profile)))
+        return
+    rev = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "--short", a.reference],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
+    head = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
+    dirty = subprocess.run(
+        ["git", "-C", str(ROOT), "status", "--porcelain", "src"], capture_output=True, text=True
+    ).stdout.strip()
+    tmp = Path(tempfile.mkdtemp(prefix="bench_speedup_"))
+    ref_tree = tmp / "reference"
+    t_start = time.perf_counter()
+    try:
+        _worktree(a.reference, ref_tree)
+        srcs = {"reference": ref_tree / "src", "new": ROOT / "src"}
+        for src in srcs.values():  # warm: compile (the reference) or load numba's cache
+            _run_child(src, 50)
+        runs: dict[str, list[dict]] = {"reference": [], "new": []}
+        for i in range(a.repeats):
+            order = ("reference", "new") if i % 2 == 0 else ("new", "reference")
+            for side in order:
+                runs[side].append(_run_child(srcs[side], a.cycles))
+                r = runs[side][-1]["tasks"]
+                print(
+                    f"round {i + 1}/{a.repeats} {side:9s} "
+                    + ", ".join(f"{t} {r[t]['cycles_per_s']:,.0f} cycles/s" for t in TASKS),
+                    file=sys.stderr,
+                    flush=True,
+                )
+        ratio_arm = (
+            _summary(runs["new"], "arm")["best"] / _summary(runs["reference"], "arm")["best"]
+        )
+        profiles = {}
+        if a.profile or ratio_arm < 3.0:
+            for side, src in srcs.items():
+                profiles[side] = _run_child(src, min(a.cycles, 2000), profile=True)["profile"]
+    finally:
+        _remove_worktree(ref_tree)
+        try:
+            tmp.rmdir()
+        except OSError:
+            pass
+    wall = time.perf_counter() - t_start
+    try:
+        load = os.getloadavg()
+    except OSError:
+        load = None
+    res = {
+        "reference": rev,
+        "new": head + (" (src modified)" if dirty else ""),
+        "cycles": a.cycles,
+        "repeats": a.repeats,
+        "python": platform.python_version(),
+        "machine": platform.platform(),
+        "cpus": os.cpu_count(),
+        "load_average_at_end": load,
+        "bench_wall_s": wall,
+        "tasks": {},
+        "profiles": profiles,
+    }
+    print(
+        f"cycles/s on one core, default ANMParams (8 subnets × 32 neurons, 8 × 8 grids), "
+        f"{a.cycles:,} cycles from seed 1, best (median) of {a.repeats} runs per side, "
+        f"alternating; reference {rev}, new {res['new']}"
+    )
+    print("\n| task | reference | new | new ÷ reference (best) | (median) | same run |")
+    print("|---|---:|---:|---:|---:|---|")
+    identical = True
+    for name in TASKS:
+        ref, new = _summary(runs["reference"], name), _summary(runs["new"], name)
+        digests = {side: {r["tasks"][name]["digest"] for r in runs[side]} for side in runs}
+        dtw = {side: {r["tasks"][name]["final_dtw"] for r in runs[side]} for side in runs}
+        same = len(digests["reference"] | digests["new"]) == 1
+        identical &= same
+        res["tasks"][name] = {
+            "reference": ref,
+            "new": new,
+            "ratio_best": new["best"] / ref["best"],
+            "ratio_median": new["median"] / ref["median"],
+            "digests": {k: sorted(v) for k, v in digests.items()},
+            "final_dtw": {k: sorted(v) for k, v in dtw.items()},
+            "identical": same,
+        }
+        verdict = (
+            f"yes (final DTW {next(iter(dtw['new'])):.6g}, digest {next(iter(digests['new']))})"
+            if same
+            else f"NO: {res['tasks'][name]['digests']}"
+        )
+        print(
+            f"| {name} | {ref['best']:,.0f} ({ref['median']:,.0f}) | {new['best']:,.0f} "
+            f"({new['median']:,.0f}) | **{new['best'] / ref['best']:.2f}×** | "
+            f"{new['median'] / ref['median']:.2f}× | {verdict} |"
+        )
+    for side, prof in profiles.items():
+        _print_profile(side, prof)
+    load_s = ", ".join(f"{x:.2f}" for x in load) if load else "unknown"
+    print(f"\nload average at the end: {load_s}; the benchmark took {wall:.0f} s")
+    if a.json:
+        Path(a.json).write_text(json.dumps(res, indent=2))
+    sys.exit(0 if identical else 1)
+
+
+if __name__ == "__main__":
+    main()

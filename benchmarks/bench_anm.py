@@ -122,25 +122,27 @@ def profile(cycles: int) -> dict:
     task = arm_task()
     anm = ANM(task, ANMParams(), seed=2)
     anm.run(20)
-    sim = _Timer(anm._simulate)
-    dec = _Timer(anm._decoder)
+    auto, decoder = anm._auto, anm._decoder
+    off, fol = _Timer(auto.offspring), _Timer(auto.follow)
+    dec = _Timer(decoder.candidates)
     fit = _Timer(task.fitness)
-    mut = _Timer(evolution.mutate_population)
+    mut = _Timer(evolution.breed)
     masks = _Timer(evolution.mutate_masks)
-    anm._simulate, anm._decoder, task.fitness = sim, dec, fit
-    old_mut, old_masks = evolution.mutate_population, evolution.mutate_masks
-    evolution.mutate_population, evolution.mutate_masks = mut, masks
+    auto.offspring, auto.follow, decoder.candidates, task.fitness = off, fol, dec, fit
+    old_mut, old_masks = evolution.breed, evolution.mutate_masks
+    evolution.breed, evolution.mutate_masks = mut, masks
     try:
         t0 = time.perf_counter()
         anm.run(cycles)
         total = time.perf_counter() - t0
     finally:
-        evolution.mutate_population, evolution.mutate_masks = old_mut, old_masks
+        evolution.breed, evolution.mutate_masks = old_mut, old_masks
     shares = {
-        "cellular automaton (numba)": sim.total,
+        "cellular automaton (numba: the offspring re-simulated, the elite's record)": off.total
+        + fol.total,
         "decoding spikes to sequences (numba)": dec.total,
         "arm kinematics + DTW (task.fitness)": fit.total,
-        "mutation of genomes (numba)": mut.total,
+        "mutation of genomes (numba, with the copy of the elite)": mut.total,
         "mutation of masks": masks.total,
     }
     shares["everything else (Python: copying, bookkeeping, timers)"] = total - sum(shares.values())

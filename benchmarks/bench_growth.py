@@ -6,25 +6,26 @@ time is changed: the trajectory's length (25, 50, 100, 200, 400 points; the worl
 resampled, input = target), the neurons per subnet (16, 32, 64) and the subnets (4, 8, 16).
 For every row, in one process pinned to one core:
 
-1. **speed**: the best (and median) of ``--repeats`` runs of ``--cycles`` cycles from seed 1
-   (``run()`` timed, building the learner not);
-2. **work and where the time goes**: runs of the same cycles with each stage counted and
-   timed (the least loaded of ``--work-repeats`` such runs): the automaton (neuron-steps it
-   actually simulates, as the incremental kernel reports them, and those of the elite's
-   record; beside them the steps of the mutated neurons were each simulated from rest),
-   decoding (the candidates' neuron-steps decoded), fitness (DTW cells: evaluations × n_out ×
-   n_target, per axis), mutation (neurons drawn for) and the rest (Python per cycle). Each
-   stage's cost per unit of its work is what must stay flat: a stage whose ns per unit rises
-   from row to row grows faster than its work.
-   ``expected`` is the base row's stage times scaled by each stage's work (the rest by cycles
-   alone); measured ÷ expected near 1 (or under) means nothing grows faster than its work;
+1. **speed and work**: ``--repeats`` runs of ``--cycles`` cycles from seed 1 (``run()`` timed,
+   building the learner not), in rounds over the rows (so that a spell of load on the shared
+   machine falls on every row alike), each stage counted and timed (a few timer calls per
+   cycle, under 1 % of it): the automaton (neuron-steps it actually simulates, as the
+   incremental kernel reports them, and those of the elite's record; beside them the steps of
+   the mutated neurons were each simulated from rest), decoding (the candidates' neuron-steps
+   decoded), fitness (DTW cells: evaluations × n_out × n_target, per axis), mutation (neurons
+   drawn for) and the rest (Python per cycle). Cycles/s are the best (and the median) of the
+   runs; a stage's time is its least over the runs, and µs/cycle their sum;
+2. **growth**: each stage's cost per unit of its work is what must stay flat: a stage whose
+   ns per unit rises from row to row grows faster than its work. ``expected`` is the base
+   row's stage times scaled by each stage's work (the rest by cycles alone); measured ÷
+   expected near 1 (or under) means nothing grows faster than its work;
 3. **memory**: the learner's state (every array of :class:`~anmrehab.anm.state.ANMState`,
    which a checkpoint holds, plus the automaton's record of the elite's states, which a
    checkpoint rebuilds) and the peak of Python/NumPy allocations over building the learner and
    ``--mem-cycles`` cycles (tracemalloc; numba's own scratch is not traced). The process's
    peak RSS is printed at the end.
 
-    python benchmarks/bench_growth.py                       # 1,500 cycles, best of 3 (~2 min)
+    python benchmarks/bench_growth.py                       # 1,000 cycles, 5 rounds (~2 min)
     python benchmarks/bench_growth.py --cycles 200 --repeats 1 --json /tmp/g.json  # a check
 """
 
@@ -101,21 +102,6 @@ def state_bytes(anm: ANM) -> dict:
     return {"state": arrays, "record": record}
 
 
-def speed(cfg: dict, cycles: int, repeats: int) -> dict:
-    task, params = make(cfg)
-    walls = []
-    for _ in range(repeats):
-        anm = ANM(task, params, seed=1)
-        t0 = time.perf_counter()
-        anm.run(cycles)
-        walls.append(time.perf_counter() - t0)
-    return {
-        "cycles_per_s": cycles / min(walls),
-        "median_cycles_per_s": cycles / statistics.median(walls),
-        "final_dtw": float(anm.state.elite_fitness),
-    }
-
-
 class _Meter:
     """Wrap a callable: add up its time, and the work ``units(*args, result)`` says it did."""
 
@@ -132,9 +118,22 @@ class _Meter:
         return r
 
 
-def work(cfg: dict, cycles: int, repeats: int) -> dict:
-    """The least loaded of ``repeats`` metered runs (the one with the least total time)."""
-    return min((_work(cfg, cycles) for _ in range(repeats)), key=lambda w: w["us_per_cycle"])
+def combine(runs: list[dict], cycles: int) -> dict:
+    """Rows' metered runs → cycles/s (best and median) and each stage's least time (on a shared
+    machine the least is the stage's own cost; the rest is the neighbours')."""
+    totals = [r["us_per_cycle"] for r in runs]
+    out = dict(runs[0])
+    out["cycles_per_s"] = 1e6 / min(totals)
+    out["median_cycles_per_s"] = 1e6 / statistics.median(totals)
+    out["stages"] = {
+        k: {
+            "us_per_cycle": min(r["stages"][k]["us_per_cycle"] for r in runs),
+            "work_per_cycle": runs[0]["stages"][k]["work_per_cycle"],
+        }
+        for k in runs[0]["stages"]
+    }
+    out["us_per_cycle"] = sum(v["us_per_cycle"] for v in out["stages"].values())
+    return out
 
 
 def _work(cfg: dict, cycles: int) -> dict:
@@ -178,6 +177,7 @@ def _work(cfg: dict, cycles: int) -> dict:
     }
     stages["rest"] = (total - sum(t for t, _ in stages.values()), float(cycles))
     return {
+        "final_dtw": float(anm.state.elite_fitness),
         "window_steps": steps,
         "us_per_cycle": 1e6 * total / cycles,
         "evals_per_cycle": fit.work / (3 * n * n) / cycles,
@@ -224,8 +224,8 @@ def report(res: list[dict]) -> None:
         r["measured_over_expected"] = w["us_per_cycle"] / expected
         mem = r["memory"]
         print(
-            f"| {_label(r['config'])} | {w['window_steps']} | {r['speed']['cycles_per_s']:,.0f} "
-            f"({r['speed']['median_cycles_per_s']:,.0f}) | {w['us_per_cycle']:,.0f} | "
+            f"| {_label(r['config'])} | {w['window_steps']} | {w['cycles_per_s']:,.0f} "
+            f"({w['median_cycles_per_s']:,.0f}) | {w['us_per_cycle']:,.0f} | "
             f"{s['automaton']['work_per_cycle']:,.0f} ({w['nominal_steps_per_cycle']:,.0f}) | "
             f"{s['fitness']['work_per_cycle']:,.0f} | "
             f"{w['evals_per_cycle']:.2f} | {r['measured_over_expected']:.2f} | "
@@ -252,9 +252,8 @@ def report(res: list[dict]) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cycles", type=int, default=1500)
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--work-repeats", type=int, default=2, help="metered runs per row")
+    ap.add_argument("--cycles", type=int, default=1000)
+    ap.add_argument("--repeats", type=int, default=5, help="rounds of one run per row")
     ap.add_argument("--mem-cycles", type=int, default=300)
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
@@ -262,22 +261,21 @@ def main() -> None:
     t_start = time.perf_counter()
     task, params = make(BASE)
     ANM(task, params, seed=0).run(40)  # compile or load every kernel
-    res = []
-    for cfg in rows():
-        r = {"config": cfg}
-        r["speed"] = speed(cfg, a.cycles, a.repeats)
-        r["work"] = work(cfg, a.cycles, a.work_repeats)
-        r["memory"] = memory(cfg, a.mem_cycles)
-        res.append(r)
-        print(
-            f"{_label(cfg)}: {r['speed']['cycles_per_s']:,.0f} cycles/s",
-            file=sys.stderr,
-            flush=True,
-        )
+    configs = rows()
+    runs: list[list[dict]] = [[] for _ in configs]
+    for i in range(a.repeats):  # round robin: a spell of load falls on every row alike
+        for cfg, got in zip(configs, runs):
+            got.append(_work(cfg, a.cycles))
+        print(f"round {i + 1}/{a.repeats} done", file=sys.stderr, flush=True)
+    res = [
+        {"config": cfg, "work": combine(got, a.cycles), "memory": memory(cfg, a.mem_cycles)}
+        for cfg, got in zip(configs, runs)
+    ]
     wall = time.perf_counter() - t_start
     print(
         f"anmrehab {__version__}, Python {platform.python_version()}, {pinned}; "
-        f"{a.cycles:,} cycles from seed 1, best (median) of {a.repeats}; memory over "
+        f"{a.cycles:,} cycles from seed 1, best (median) of {a.repeats} metered runs per row, "
+        f"in rounds over the rows; memory over "
         f"{a.mem_cycles} cycles\n"
     )
     report(res)

@@ -26,9 +26,12 @@ own time, a numba kernel's included).
     python benchmarks/bench_speedup.py                      # 3,000 cycles, 5 rounds
     python benchmarks/bench_speedup.py --cycles 500 --repeats 2 --profile   # a quick check
 
-Times are wall-clock on one core; on a shared machine the best of the repeats measures the
-learner and the slower ones its neighbours, so the ratio of the bests is the headline and the
-ratio of the medians stands beside it.
+Each run is timed twice: wall-clock, and the CPU time of its thread (``time.thread_time``: the
+time it actually held the core). On a shared machine the wall time includes the spells when
+the neighbours held the core; the best of the repeats measures the learner, the slower ones
+its neighbours. The CPU time leaves those spells out (not the neighbours' effect on the caches),
+so its ratio is the steadier figure; the wall-clock ratio of the bests stands beside it, and the
+medians beside both.
 """
 
 from __future__ import annotations
@@ -163,12 +166,14 @@ def child(cycles: int, profile: bool) -> dict:
         task = _task(name)
         ANM(task, _params(name), seed=0).run(40)  # compile or load every kernel
         anm = ANM(task, _params(name), seed=1)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         anm.run(cycles)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
         out["tasks"][name] = {
             "wall_s": wall,
+            "cpu_s": cpu,
             "cycles_per_s": cycles / wall,
+            "cycles_per_cpu_s": cycles / cpu,
             "final_dtw": float(anm.state.elite_fitness),
             "digest": _digest(anm),
         }
@@ -210,8 +215,8 @@ def _remove_worktree(where: Path) -> None:
     subprocess.run(["git", "-C", str(ROOT), "worktree", "prune"], capture_output=True)
 
 
-def _summary(runs: list[dict], name: str) -> dict:
-    rates = [r["tasks"][name]["cycles_per_s"] for r in runs]
+def _summary(runs: list[dict], name: str, key: str = "cycles_per_s") -> dict:
+    rates = [r["tasks"][name][key] for r in runs]
     return {"best": max(rates), "median": statistics.median(rates), "all": rates}
 
 
@@ -270,7 +275,11 @@ def main() -> None:
                 r = runs[side][-1]["tasks"]
                 print(
                     f"round {i + 1}/{a.repeats} {side:9s} "
-                    + ", ".join(f"{t} {r[t]['cycles_per_s']:,.0f} cycles/s" for t in TASKS),
+                    + ", ".join(
+                        f"{t} {r[t]['cycles_per_s']:,.0f} cycles/s "
+                        f"({r[t]['cycles_per_cpu_s']:,.0f} per CPU-second)"
+                        for t in TASKS
+                    ),
                     file=sys.stderr,
                     flush=True,
                 )
@@ -310,20 +319,15 @@ def main() -> None:
         f"{a.cycles:,} cycles from seed 1, best (median) of {a.repeats} runs per side, "
         f"alternating; reference {rev}, new {res['new']}"
     )
-    print("\n| task | reference | new | new ÷ reference (best) | (median) | same run |")
-    print("|---|---:|---:|---:|---:|---|")
+    print("\n| task | measure | reference | new | new ÷ reference (best) | (median) | same run |")
+    print("|---|---|---:|---:|---:|---:|---|")
     identical = True
     for name in TASKS:
-        ref, new = _summary(runs["reference"], name), _summary(runs["new"], name)
         digests = {side: {r["tasks"][name]["digest"] for r in runs[side]} for side in runs}
         dtw = {side: {r["tasks"][name]["final_dtw"] for r in runs[side]} for side in runs}
         same = len(digests["reference"] | digests["new"]) == 1
         identical &= same
         res["tasks"][name] = {
-            "reference": ref,
-            "new": new,
-            "ratio_best": new["best"] / ref["best"],
-            "ratio_median": new["median"] / ref["median"],
             "digests": {k: sorted(v) for k, v in digests.items()},
             "final_dtw": {k: sorted(v) for k, v in dtw.items()},
             "identical": same,
@@ -333,11 +337,24 @@ def main() -> None:
             if same
             else f"NO: {res['tasks'][name]['digests']}"
         )
-        print(
-            f"| {name} | {ref['best']:,.0f} ({ref['median']:,.0f}) | {new['best']:,.0f} "
-            f"({new['median']:,.0f}) | **{new['best'] / ref['best']:.2f}×** | "
-            f"{new['median'] / ref['median']:.2f}× | {verdict} |"
-        )
+        for key, what in (
+            ("cycles_per_s", "cycles/s (wall)"),
+            ("cycles_per_cpu_s", "cycles per CPU-second"),
+        ):
+            ref, new = _summary(runs["reference"], name, key), _summary(runs["new"], name, key)
+            res["tasks"][name][key] = {
+                "reference": ref,
+                "new": new,
+                "ratio_best": new["best"] / ref["best"],
+                "ratio_median": new["median"] / ref["median"],
+            }
+            print(
+                f"| {name} | {what} | {ref['best']:,.0f} ({ref['median']:,.0f}) | "
+                f"{new['best']:,.0f} ({new['median']:,.0f}) | "
+                f"**{new['best'] / ref['best']:.2f}×** | {new['median'] / ref['median']:.2f}× | "
+                f"{verdict} |"
+            )
+            verdict = "″"
     for side, prof in profiles.items():
         _print_profile(side, prof)
     load_s = ", ".join(f"{x:.2f}" for x in load) if load else "unknown"

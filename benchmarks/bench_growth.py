@@ -14,7 +14,9 @@ For every row, in one process pinned to one core:
    the mutated neurons were each simulated from rest), decoding (the candidates' neuron-steps
    decoded), fitness (DTW cells: evaluations × n_out × n_target, per axis), mutation (neurons
    drawn for) and the rest (Python per cycle). Cycles/s are the best (and the median) of the
-   runs; a stage's time is its least over the runs, and µs/cycle their sum;
+   runs, and beside them the best per second of the thread's CPU time (the spells when the
+   shared core was the neighbours' left out); a stage's time is its least over the runs, and
+   µs/cycle their sum;
 2. **growth**: each stage's cost per unit of its work is what must stay flat: a stage whose
    ns per unit rises from row to row grows faster than its work. ``expected`` is the base
    row's stage times scaled by each stage's work (the rest by cycles alone); measured ÷
@@ -125,6 +127,7 @@ def combine(runs: list[dict], cycles: int) -> dict:
     out = dict(runs[0])
     out["cycles_per_s"] = 1e6 / min(totals)
     out["median_cycles_per_s"] = 1e6 / statistics.median(totals)
+    out["cycles_per_cpu_s"] = 1e6 / min(r["cpu_us_per_cycle"] for r in runs)
     out["stages"] = {
         k: {
             "us_per_cycle": min(r["stages"][k]["us_per_cycle"] for r in runs),
@@ -164,9 +167,9 @@ def _work(cfg: dict, cycles: int) -> dict:
     old = evolution.breed, evolution.mutate_masks
     evolution.breed, evolution.mutate_masks = breed, masks
     try:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         anm.run(cycles)
-        total = time.perf_counter() - t0
+        total, cpu = time.perf_counter() - t0, time.thread_time() - c0
     finally:
         evolution.breed, evolution.mutate_masks = old
     stages = {
@@ -180,6 +183,7 @@ def _work(cfg: dict, cycles: int) -> dict:
         "final_dtw": float(anm.state.elite_fitness),
         "window_steps": steps,
         "us_per_cycle": 1e6 * total / cycles,
+        "cpu_us_per_cycle": 1e6 * cpu / cycles,
         "evals_per_cycle": fit.work / (3 * n * n) / cycles,
         "nominal_steps_per_cycle": nominal[0] / cycles,
         "stages": {
@@ -211,10 +215,10 @@ def _kb(b: float) -> str:
 
 def report(res: list[dict]) -> None:
     base = res[0]["work"]["stages"]
-    print("| configuration | T (steps) | cycles/s (median) | µs/cycle | neuron-steps / cycle: "
-          "simulated (from rest) | DTW cells / cycle | evals / cycle | measured ÷ expected | "
-          "state + record | traced peak |")  # fmt: skip
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("| configuration | T (steps) | cycles/s (median) | per CPU-second | µs/cycle | "
+          "neuron-steps / cycle: simulated (from rest) | DTW cells / cycle | evals / cycle | "
+          "measured ÷ expected | state + record | traced peak |")  # fmt: skip
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in res:
         w, s = r["work"], r["work"]["stages"]
         expected = sum(
@@ -225,7 +229,8 @@ def report(res: list[dict]) -> None:
         mem = r["memory"]
         print(
             f"| {_label(r['config'])} | {w['window_steps']} | {w['cycles_per_s']:,.0f} "
-            f"({w['median_cycles_per_s']:,.0f}) | {w['us_per_cycle']:,.0f} | "
+            f"({w['median_cycles_per_s']:,.0f}) | {w['cycles_per_cpu_s']:,.0f} | "
+            f"{w['us_per_cycle']:,.0f} | "
             f"{s['automaton']['work_per_cycle']:,.0f} ({w['nominal_steps_per_cycle']:,.0f}) | "
             f"{s['fitness']['work_per_cycle']:,.0f} | "
             f"{w['evals_per_cycle']:.2f} | {r['measured_over_expected']:.2f} | "

@@ -89,7 +89,6 @@ def compare(a, tmp: Path) -> dict:
             ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(ref_tree)],
             capture_output=True,
         )
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "prune"], capture_output=True)
     return {"rows": rows, "cold": cold}
 
 

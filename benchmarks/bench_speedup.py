@@ -212,7 +212,6 @@ def _remove_worktree(where: Path) -> None:
     subprocess.run(
         ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(where)], capture_output=True
     )
-    subprocess.run(["git", "-C", str(ROOT), "worktree", "prune"], capture_output=True)
 
 
 def _summary(runs: list[dict], name: str, key: str = "cycles_per_s") -> dict:

@@ -2,6 +2,7 @@
 parameters, the learners' options, the command line's bounds, the environment variables and
 the files read back), and the SynthParams table inside docs/trsp.md."""
 
+import argparse
 from pathlib import Path
 
 from anmrehab.data.trsp.synth import synth_params_markdown
@@ -18,6 +19,7 @@ def write_trsp_table(path: Path) -> None:
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()
     out = DOCS / "parameters.md"
     out.write_text(params_markdown(), encoding="utf-8")
     print(f"wrote {out}")

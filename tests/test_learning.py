@@ -326,3 +326,39 @@ def test_an_arm_run_refuses_an_output_range(tmp_path, files, capsys):
         main([*args, "--cycles", "2", "--out", str(tmp_path / "r"), "--no-plot"])
     assert exc.value.code == 2
     assert "Cartesian tasks only" in capsys.readouterr().err
+
+
+def _slow_first_step(monkeypatch, seconds):
+    """ANM.step taking ``seconds`` longer the first time (as numba compiling on a fresh
+    install); returns the list the time estimates are appended to."""
+    import time
+
+    from anmrehab import learning
+    from anmrehab.anm import ANM
+
+    step, calls, seen = ANM.step, [], []
+
+    def slow(self):
+        calls.append(1)
+        if len(calls) == 1:
+            time.sleep(seconds)
+        return step(self)
+
+    monkeypatch.setattr(ANM, "step", slow)
+    monkeypatch.setattr(learning, "check_time", lambda s, **kw: seen.append(s))
+    return seen
+
+
+def test_the_time_estimate_leaves_the_compiling_first_cycle_out(tmp_path, files, monkeypatch):
+    seen = _slow_first_step(monkeypatch, 0.6)
+    learn_run(*files, kind="cartesian", cycles=40, seed=0, out=tmp_path / "r",
+              params=_params(), plot=False)  # fmt: skip
+    # with the first cycle in, the 39 cycles left would be estimated at ≥ 39 × 0.6 s
+    assert len(seen) == 1 and seen[0] < 39 * 0.6 / 4, seen
+
+
+def test_a_one_cycle_run_is_estimated_on_its_one_cycle(tmp_path, files, monkeypatch):
+    seen = _slow_first_step(monkeypatch, 0.0)
+    learn_run(*files, kind="cartesian", cycles=1, seed=0, out=tmp_path / "r",
+              params=_params(), plot=False)  # fmt: skip
+    assert seen == [0.0]

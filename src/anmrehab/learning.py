@@ -211,8 +211,10 @@ CALIBRATION_CYCLES = 50
 
 class _Estimate:
     """The time estimate of a run (:func:`anmrehab.resources.check_time`), made once on its
-    first cycles, before anything is written: after :data:`CALIBRATION_S` seconds or
-    :data:`CALIBRATION_CYCLES` cycles, or before the first write, whichever comes first."""
+    first cycles (the very first left out when there are more: numba compiles the kernels
+    then, on a fresh install tens of seconds), before anything is written: after
+    :data:`CALIBRATION_S` seconds or :data:`CALIBRATION_CYCLES` cycles, or before the first
+    write, whichever comes first."""
 
     def __init__(self, what: str, go_ahead: bool, checked: Callable[[], object] | None = None):
         self.what, self.go_ahead, self.done = what, go_ahead, False
@@ -412,11 +414,19 @@ def _drive(
     done = start = meta["cycles_done"]
     wall0 = meta["wall_time_s"]
     t0 = time.perf_counter()
+    t1 = None  # the end of the first cycle: the estimate leaves it out (numba compiles then)
     status = "done"
+
+    def timed() -> tuple[float, int]:
+        """Seconds and cycles the estimate is made on: after the first cycle if there is more."""
+        now = time.perf_counter()
+        if t1 is not None and done - start >= 2:
+            return now - t1, done - start - 1
+        return now - t0, done - start
 
     def write(**kw) -> None:
         nonlocal make_folder
-        estimate.check(time.perf_counter() - t0, done - start, total - done)
+        estimate.check(*timed(), total - done)
         first = make_folder is not None
         if first:
             existed = out.exists()
@@ -434,9 +444,11 @@ def _drive(
         while done < total:
             anm.step()
             done += 1
+            if t1 is None:
+                t1 = time.perf_counter()
             elapsed = time.perf_counter() - t0
-            if estimate.due(elapsed, done - start):
-                estimate.check(elapsed, done - start, total - done)
+            if (done - start >= 2 or done == total) and estimate.due(*timed()):
+                estimate.check(*timed(), total - done)
             if progress is not None:
                 progress(
                     done,

@@ -134,3 +134,22 @@ def test_store_resumes_and_refuses_other_settings(tmp_path):
     other = RunSpec("test", "up-lift", 0, specs[0].stages, SMALL.replace(block=8))
     with pytest.raises(OptionError, match="other settings"):
         store.load(other)
+
+
+def test_the_time_per_cycle_leaves_the_compiling_first_cycle_out(monkeypatch):
+    import time
+
+    from anmrehab.anm import ANM
+    from anmrehab.experiments.framework.chain import time_per_unit
+
+    step, calls = ANM.step, []
+
+    def slow(self):  # the first cycle as numba compiling on a fresh install
+        calls.append(1)
+        if len(calls) == 1:
+            time.sleep(0.5)
+        return step(self)
+
+    monkeypatch.setattr(ANM, "step", slow)
+    per_cycle, n = time_per_unit(spec(cycles=20), seconds=0.05)
+    assert n >= 1 and len(calls) == n + 1 and per_cycle < 0.1, (per_cycle, n)

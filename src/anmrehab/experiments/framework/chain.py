@@ -152,18 +152,22 @@ def _learner_stage(spec: RunSpec, learner, stage: Stage, start, walls: list):
 # ----------------------------------------------------------------------------- its cost
 def time_per_unit(spec: RunSpec, seconds: float = 0.3) -> tuple[float, int]:
     """Seconds a cycle (the ANM) or an evaluation (another learner) of ``spec``'s first stage
-    takes here, measured for about ``seconds``; and on how many. Nothing is recorded."""
+    takes here, measured for about ``seconds`` after one untimed cycle or a few evaluations
+    (in which numba compiles the kernels); and on how many. Nothing is recorded."""
     stage = spec.stages[0]
     task = _stage_task(spec, stage, None)
     rng = stream_rng(spec.seed, stage.stream or spec.rng_stream)
     if spec.engine == "anm":
         anm = ANM(task, spec.params, rng=rng)
+        anm.step()  # not timed: numba compiles the kernels in the first cycle (fresh install)
         t0, n = time.perf_counter(), 0
         while n < min(stage.budget, 200) and (n == 0 or time.perf_counter() - t0 < seconds):
             anm.step()
             n += 1
         return (time.perf_counter() - t0) / n, n
-    h = build_learner(spec).run(task, min(stage.budget, 64), rng)
+    learner = build_learner(spec)
+    learner.run(task, min(stage.budget, 8), stream_rng(spec.seed, "warm-up"))  # not timed
+    h = learner.run(task, min(stage.budget, 64), rng)
     return h.wall_s / max(h.n_evals, 1), h.n_evals
 
 

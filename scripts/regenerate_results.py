@@ -38,6 +38,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+#: Exit statuses that are a finished step: a plan with a refused stage exits 3 and writes the
+#: rest (docs/plan.md), which is a result to commit like any other.
+OK_STATUS = {"plan": (0, 3)}
 STEPS = ("world", "toronto", "compare-world", "compare-toronto", "plan", "learning", "index")
 
 
@@ -70,7 +73,7 @@ def commands(out: Path, seeds: int, workers: int) -> dict[str, list[str]]:
         ],
         "learning": [
             sys.executable, str(ROOT / "scripts" / "check_learning.py"), "--seeds", str(seeds),
-            "--cycles", "600", "--out", str(out / "learning_check.md"),
+            "--cycles", "600", "--out", str(out / "learning_check"),
         ],
         "index": [sys.executable, str(ROOT / "scripts" / "write_results_index.py"), str(out)],
     }  # fmt: skip
@@ -99,7 +102,7 @@ def main() -> int:
         t0 = time.perf_counter()
         done = subprocess.run(cmds[step], cwd=ROOT)
         walls[step] = round(time.perf_counter() - t0, 1)
-        if done.returncode != 0:
+        if done.returncode not in OK_STATUS.get(step, (0,)):
             print(f"{step} failed (exit status {done.returncode})", file=sys.stderr)
             return done.returncode
         print(f"   {step}: {walls[step]:.1f} s", flush=True)

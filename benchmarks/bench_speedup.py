@@ -6,9 +6,14 @@ child processes of this script, with ``PYTHONPATH`` pointing at that side's ``sr
 side keeps numba's cache beside its own sources), pinned to one core (as
 ``benchmarks/bench_anm.py`` is). Both sides are warmed first (numba compiles or loads its
 cache), then the timed children alternate A/B, B/A, A/B, … for ``--repeats`` rounds. A child
-learns each task with the default :class:`~anmrehab.anm.ANMParams` (the paper's configuration:
-8 subnets × 32 neurons, 8 × 8 grids) from seed 1 for ``--cycles`` cycles and times ``run()``
-(building the learner is not timed, as in ``bench_anm.py``):
+learns each task from seed 1 for ``--cycles`` cycles and times ``run()`` (building the learner
+is not timed, as in ``bench_anm.py``), in the paper's configuration (8 subnets × 32 neurons,
+8 × 8 grids) with the **earlier settings** on both sides, so that both do the same work: the
+reference's defaults, which are this tree's ``ANMParams(**EARLIER)`` (nearest-knot decoding
+cells, no timing mutation, p = 0.6; :data:`anmrehab.anm.params.EARLIER`). The new side then
+also runs with this tree's own defaults (and a Cartesian task with the default output range),
+reported against the reference's defaults as a second, separate table: different settings,
+so not the same work, and not checked for equal runs.
 
 - ``arm``: the 50-point Artificial World task of ``bench_anm.py`` (shrug, swing, side-lift,
   up-lift; motors 1–4 → forward kinematics → DTW);
@@ -17,11 +22,12 @@ learns each task with the default :class:`~anmrehab.anm.ANMParams` (the paper's 
   groups need a multiple of 3, as in the Toronto experiments).
 
 It reports the best and the median cycles/s per side and their ratio, and checks that both
-sides give the same run for the same seed: every cycle's best DTW (by its exact bits), the
-levels, the elite's genome and spike trains, the masks, the generator's state and the learned
-output, hashed. With ``--profile`` (or when the arm task's ratio is under 3×) it adds, per
-side, where a cycle's time goes (cProfile over the arm task, grouped by stage: each function's
-own time, a numba kernel's included).
+sides give the same run (with the earlier settings) for the same seed: every cycle's best DTW
+(by its exact bits), the levels, the elite's genome and spike trains, the masks, the
+generator's state and the learned output, hashed. With ``--profile`` (or when the arm task's
+ratio is under 3×) it adds, per side, where a cycle's time goes (cProfile over the arm task
+with the earlier settings, grouped by stage: each function's own time, a numba kernel's
+included).
 
     python benchmarks/bench_speedup.py                      # 3,000 cycles, 5 rounds
     python benchmarks/bench_speedup.py --cycles 500 --repeats 2 --profile   # a quick check
@@ -62,7 +68,7 @@ def _pin_one_core() -> str:
         return "not pinned"
 
 
-def _task(name: str):
+def _task(name: str, settings: str = "earlier"):
     import numpy as np
 
     from anmrehab.arm.movements import world_trajectory
@@ -75,14 +81,29 @@ def _task(name: str):
     inp = np.stack([0.3 * np.sin(np.pi * t), 0.1 * t, 0.05 * np.cos(3 * t)], axis=1)
     tgt = np.stack([0.25 * np.sin(np.pi * t + 0.4), 0.15 * t**2, 0.05 * np.cos(2 * t)], axis=1)
     bounds = np.array([[-0.5, -0.3, -0.3], [0.5, 0.5, 0.3]])
+    if settings == "defaults":  # the output range a Cartesian task gets where none is given
+        from anmrehab.tasks import CARTESIAN_RANGE
+
+        return CartesianTask(inp, tgt, bounds, name="toronto-like", output_range=CARTESIAN_RANGE)
     return CartesianTask(inp, tgt, bounds, name="toronto-like")
 
 
-def _params(name: str):
+def _params(name: str, settings: str = "earlier"):
+    """``"earlier"``: the settings the reference learner runs with (its defaults; this tree's
+    ``anmrehab.anm.params.EARLIER``); ``"defaults"``: this tree's defaults."""
     from anmrehab.anm import ANMParams
 
+    kw: dict = {}
+    if settings == "earlier":
+        try:
+            from anmrehab.anm.params import EARLIER
+        except ImportError:  # the reference: its defaults are the earlier settings
+            EARLIER = {}
+        kw.update(EARLIER)
     # three output groups need a multiple of 3 neurons (the Toronto experiments use 33)
-    return ANMParams() if name == "arm" else ANMParams(neurons_per_subnet=33)
+    if name != "arm":
+        kw["neurons_per_subnet"] = 33
+    return ANMParams(**kw)
 
 
 def _digest(anm) -> str:
@@ -127,9 +148,9 @@ def _profile(cycles: int) -> dict:
     import cProfile
     import pstats
 
-    from anmrehab.anm import ANM, ANMParams
+    from anmrehab.anm import ANM
 
-    anm = ANM(_task("arm"), ANMParams(), seed=2)
+    anm = ANM(_task("arm"), _params("arm"), seed=2)
     prof = cProfile.Profile()
     prof.enable()
     anm.run(cycles)
@@ -155,21 +176,26 @@ def _profile(cycles: int) -> dict:
     }
 
 
-def child(cycles: int, profile: bool) -> dict:
-    """One side's measurement (run with that side's ``src`` on ``PYTHONPATH``)."""
+def child(cycles: int, profile: bool, defaults: bool = False) -> dict:
+    """One side's measurement (run with that side's ``src`` on ``PYTHONPATH``): every task
+    with the earlier settings, and with ``defaults`` also with this side's own defaults
+    (keyed ``"<task>/defaults"``)."""
     pinned = _pin_one_core()
     import anmrehab
     from anmrehab.anm import ANM
 
     out = {"anmrehab": anmrehab.__file__, "affinity": pinned, "tasks": {}}
-    for name in TASKS:
-        task = _task(name)
-        ANM(task, _params(name), seed=0).run(40)  # compile or load every kernel
-        anm = ANM(task, _params(name), seed=1)
+    cases = [(name, "earlier") for name in TASKS]
+    if defaults:
+        cases += [(name, "defaults") for name in TASKS]
+    for name, settings in cases:
+        task, params = _task(name, settings), _params(name, settings)
+        ANM(task, params, seed=0).run(40)  # compile or load every kernel
+        anm = ANM(task, params, seed=1)
         t0, c0 = time.perf_counter(), time.thread_time()
         anm.run(cycles)
         wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
-        out["tasks"][name] = {
+        out["tasks"][name if settings == "earlier" else f"{name}/defaults"] = {
             "wall_s": wall,
             "cpu_s": cpu,
             "cycles_per_s": cycles / wall,
@@ -185,12 +211,14 @@ def child(cycles: int, profile: bool) -> dict:
 # ----------------------------------------------------------------------------- the parent
 
 
-def _run_child(src: Path, cycles: int, profile: bool = False) -> dict:
+def _run_child(src: Path, cycles: int, profile: bool = False, defaults: bool = False) -> dict:
     env = dict(os.environ, PYTHONPATH=str(src), NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1")
     env.pop("NUMBA_CACHE_DIR", None)  # numba's cache beside each side's own sources
     argv = [sys.executable, __file__, "--child", "--cycles", str(cycles)]
     if profile:
         argv.append("--profile")
+    if defaults:
+        argv.append("--defaults")
     res = subprocess.run(argv, env=env, capture_output=True, text=True, cwd=src.parent)
     if res.returncode != 0:
         sys.exit(f"the child on {src} failed:\n{res.stderr}")
@@ -239,9 +267,10 @@ def main() -> None:
     ap.add_argument("--profile", action="store_true", help="profile both sides by stage")
     ap.add_argument("--json", default=None)
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--defaults", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child:
-        print(json.dumps(child(a.cycles, a.profile)))
+        print(json.dumps(child(a.cycles, a.profile, a.defaults)))
         return
     rev = subprocess.run(
         ["git", "-C", str(ROOT), "rev-parse", "--short", a.reference],
@@ -270,7 +299,7 @@ def main() -> None:
         for i in range(a.repeats):
             order = ("reference", "new") if i % 2 == 0 else ("new", "reference")
             for side in order:
-                runs[side].append(_run_child(srcs[side], a.cycles))
+                runs[side].append(_run_child(srcs[side], a.cycles, defaults=side == "new"))
                 r = runs[side][-1]["tasks"]
                 print(
                     f"round {i + 1}/{a.repeats} {side:9s} "
@@ -314,7 +343,8 @@ def main() -> None:
         "profiles": profiles,
     }
     print(
-        f"cycles/s on one core, default ANMParams (8 subnets × 32 neurons, 8 × 8 grids), "
+        f"cycles/s on one core, the earlier settings on both sides (the reference's defaults, "
+        f"this tree's ANMParams(**EARLIER); 8 subnets × 32 neurons, 8 × 8 grids), "
         f"{a.cycles:,} cycles from seed 1, best (median) of {a.repeats} runs per side, "
         f"alternating; reference {rev}, new {res['new']}"
     )
@@ -354,6 +384,37 @@ def main() -> None:
                 f"{verdict} |"
             )
             verdict = "″"
+    print(
+        "\nthis tree's own defaults, against the reference's defaults (different settings, "
+        "so different runs: not the same work)"
+    )
+    print(
+        "\n| task | measure | reference (its defaults) | new (its defaults) "
+        "| ratio (best) | (median) |"
+    )
+    print("|---|---|---:|---:|---:|---:|")
+    for name in TASKS:
+        mine = f"{name}/defaults"
+        res["tasks"][mine] = {
+            "final_dtw": sorted({r["tasks"][mine]["final_dtw"] for r in runs["new"]}),
+            "digests": sorted({r["tasks"][mine]["digest"] for r in runs["new"]}),
+        }
+        for key, what in (
+            ("cycles_per_s", "cycles/s (wall)"),
+            ("cycles_per_cpu_s", "cycles per CPU-second"),
+        ):
+            ref, new = _summary(runs["reference"], name, key), _summary(runs["new"], mine, key)
+            res["tasks"][mine][key] = {
+                "reference": ref,
+                "new": new,
+                "ratio_best": new["best"] / ref["best"],
+                "ratio_median": new["median"] / ref["median"],
+            }
+            print(
+                f"| {name} | {what} | {ref['best']:,.0f} ({ref['median']:,.0f}) | "
+                f"{new['best']:,.0f} ({new['median']:,.0f}) | "
+                f"{new['best'] / ref['best']:.2f}× | {new['median'] / ref['median']:.2f}× |"
+            )
     for side, prof in profiles.items():
         _print_profile(side, prof)
     load_s = ", ".join(f"{x:.2f}" for x in load) if load else "unknown"

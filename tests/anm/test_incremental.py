@@ -104,6 +104,39 @@ def test_stale_rows_are_refreshed_and_others_left_alone():
     )
 
 
+@pytest.mark.parametrize("ready", [True, False])
+def test_differs_says_exactly_which_trains_differ_from_the_base(ready):
+    """``differs`` comes from what each re-simulation reports it rewrote when the record's
+    trains are the base's (``ready``), and from comparing the trains when not; both must
+    say exactly which rows differ from the base, stale rows and changed readouts included."""
+    params = ANMParams()
+    rng = np.random.default_rng(11)
+    n_diff = n_same = 0
+    for _ in range(6):
+        lines = _inputs(rng, params, n=40)
+        elite, rec, summary, trains, tables = _recorded_elite(params, rng, lines)
+        base = trains.copy()
+        if not ready:  # the cache's copy of the elite's trains is not the record's
+            base[rng.random(base.shape[0]) < 0.3, 0] ^= 1
+        for _ in range(3):
+            genome, touched, changed = _offspring(params, rng, elite)
+            stale = rng.random(touched.shape) < 0.4
+            raster = np.repeat(base[None], 8, axis=0)
+            raster[stale] = rng.integers(0, 2, (int(stale.sum()), base.shape[1]))
+            differs = rng.random(touched.shape) < 0.5  # junk: every entry must be set
+            resimulate_offspring(
+                *genome.arrays(), touched, changed, stale, elite.ctype, elite.readin,
+                rec, summary, trains, tables, lines, *rule_args(params), base, ready,
+                raster, differs,
+            )  # fmt: skip
+            truth = (raster != base[None]).any(axis=2)
+            assert np.array_equal(differs[touched], truth[touched])
+            assert not differs[~touched].any()
+            n_diff += int(truth[touched].sum())
+            n_same += int((~truth[touched]).sum())
+    assert n_diff > 20 and n_same > 20
+
+
 @pytest.mark.parametrize("name", ["defaults", "grid2", "grid5-variant"])
 def test_the_mutation_reports_exactly_the_sites_it_changed(name):
     params = SETTINGS[name]

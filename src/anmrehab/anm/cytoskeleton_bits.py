@@ -82,7 +82,8 @@ def _bit(s):
 #   pend (dmax + 1,) uint64    a ring of the same-type activations pending for the next steps
 #   reg (4,) uint64            [sites holding energy, sites with energy in flight, readout
 #                              word, number of readin enzymes]
-#   counts (4,) int64          scratch of a following run (see advance)
+#   counts (4,) int64          what a following run reports: counts[0] whether a step it
+#                              wrote into its train differs from the parent's (see advance)
 #   none (0, 0) uint64         an empty record
 #   watch (4,) uint64          what a following run watches (see next_matter)
 #   lines (2 ns,) int64        the input lines it watches
@@ -449,6 +450,15 @@ def advance(
     last_fire = -(10**9)
     charged = reg[CHARGED]
     incm = reg[ARRIVING]
+    # a following run's counters (locals, not the workspace: they change every step): the
+    # steps since the accepted sites last differed from the parent's, since a site of
+    # w_dyn was last accepted, since the firing last differed; the first step at which
+    # the copy may be back in the parent's state; whether any step's firing differed
+    same_acc = far
+    no_dyn = far
+    same_out = far
+    settled_from = t
+    wrote_diff = False
     jumped = True  # (re)start: the state before step t is to be set up
     while t < n_steps:
         if jumped:
@@ -460,10 +470,10 @@ def advance(
                 )
                 charged = reg[CHARGED]
                 incm = reg[ARRIVING]
-                counts[0] = far  # before t the copy is in the parent's state
-                counts[1] = far
-                counts[2] = far
-                counts[3] = t
+                same_acc = far  # before t the copy is in the parent's state
+                no_dyn = far
+                same_out = far
+                settled_from = t
             slot = t % n_slots
             point = (t + delta_in - 1) // delta_in  # the next input point to present
             jumped = False
@@ -538,15 +548,20 @@ def advance(
                     if (e >> b) & 1:
                         rec[1 + b, t] |= _bit(s)
         if following:
-            out[t] = 1 if fire else 0
-            counts[0] = counts[0] + 1 if acc == parent[ACCEPTED, t] else 0
-            counts[1] = counts[1] + 1 if (acc & w_dyn) == ZERO else 0
-            counts[2] = counts[2] + 1 if out[t] == parent_out[t] else 0
+            o = 1 if fire else 0
+            out[t] = o
+            same_acc = same_acc + 1 if acc == parent[ACCEPTED, t] else 0
+            no_dyn = no_dyn + 1 if (acc & w_dyn) == ZERO else 0
+            if o == parent_out[t]:
+                same_out += 1
+            else:
+                same_out = 0
+                wrote_diff = True
             if (
-                t >= counts[3]
-                and counts[0] >= settle
-                and counts[1] >= dmax
-                and counts[2] >= refractory_neuron
+                t >= settled_from
+                and same_acc >= settle
+                and no_dyn >= dmax
+                and same_out >= refractory_neuron
                 and same_energy(charged, energy, parent, t)
             ):
                 # back in the parent's state: on to the next step where it can differ
@@ -559,7 +574,7 @@ def advance(
                     t = nxt
                     jumped = True
                     continue
-                counts[3] = nxt
+                settled_from = nxt
         else:
             if fire:
                 out[t] = 1
@@ -581,6 +596,7 @@ def advance(
             slot = 0
     reg[CHARGED] = charged
     reg[ARRIVING] = incm
+    counts[0] = 1 if wrote_diff else 0
     return ran
 
 

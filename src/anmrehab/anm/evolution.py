@@ -82,6 +82,7 @@ class ANM:
         self._stale = np.zeros((0, 0), np.bool_)  # subnets' neurons that differ from the elite
         self._all_stale = True  # … or all of them (a new state, task or input)
         self._elite_trains = np.zeros((0, 0), np.bool_)
+        self._uniforms = np.zeros((0, 0, UNIFORMS_PER_NEURON))  # a cycle's draws, reused
         if state is not None:
             state.fill_offsets()
             self.state = state
@@ -245,8 +246,9 @@ class ANM:
         )
         fits = np.empty(n)
         fitness = self.task.fitness
-        for i in range(n):
-            fits[i] = st.elite_fitness if known and same[i] else float(fitness(outs[i]))
+        elite_fitness = st.elite_fitness
+        for i, repeat in enumerate(same.tolist()):
+            fits[i] = elite_fitness if known and repeat else float(fitness(outs[i]))
         return fits
 
     def best_sequences(self) -> np.ndarray:
@@ -284,7 +286,7 @@ class ANM:
         # I. evaluate every subnet under the best mask
         differs = self._auto.differs if self._differs_known else _UNKNOWN
         fits = self._scores(st.raster, st.mask[None], differs, st.offset)
-        b = int(np.argmin(fits))
+        b = int(fits.argmin())
         improved = bool(fits[b] < st.elite_fitness)  # an equal DTW does not replace the elite
         if improved:
             st.elite = st.genome[b].copy()
@@ -314,7 +316,10 @@ class ANM:
         self._all_stale = False
         # III. mutate copies 1..S-1, copy j in class (j + cycle) mod 4 (mod 5 with timing)
         classes = self._classes[st.cycle % n_cls]
-        uniforms = st.rng.random((n_sub, m, UNIFORMS_PER_NEURON))
+        uniforms = self._uniforms
+        if uniforms.shape[:2] != (n_sub, m):
+            uniforms = self._uniforms = np.empty((n_sub, m, UNIFORMS_PER_NEURON))
+        st.rng.random(out=uniforms)  # the same draws as rng.random((n_sub, m, U))
         touched = self._touched
         touched[:] = False
         g, e = st.genome, st.elite
@@ -363,7 +368,7 @@ class ANM:
         fits = self._scores(
             st.elite_raster[None], st.masks, self._elite_trains, st.elite_offset[None]
         )
-        b = int(np.argmin(fits))
+        b = int(fits.argmin())
         if fits[b] < st.elite_fitness:
             st.mask = st.masks[b].copy()
             st.elite_fitness = float(fits[b])

@@ -362,7 +362,10 @@ def resimulate_neuron(
     """The spike train of a mutated copy of the elite's neuron ``n`` into ``out`` (which
     holds the parent's train already if ``ready``), from that neuron's record ``p_rec``,
     summary ``p_summary``, train ``p_out`` and tables; ``change`` holds the words of the
-    changed sites. Returns the steps simulated."""
+    changed sites. Returns the steps simulated, and says in ``ws[6][0]`` how ``out`` then
+    compares with ``p_out``: 0 the same, 1 different, 2 not known (compare them)."""
+    report = ws[6]
+    report[0] = 0
     if not ready:
         for t in range(out.shape[0]):
             out[t] = p_out[t]
@@ -377,6 +380,7 @@ def resimulate_neuron(
         # the same dynamics step for step: only which accepted sites fire can differ
         if (c_ro & tables[4][n, 2]) != ZERO:  # a changed readout site is ever accepted
             refire(p_rec, p_summary, tables[4][n, 0] ^ c_ro, refractory_neuron, out)
+            report[0] = 2
         return 0
     watch = ws[8]
     watch[W_DYN] = w_dyn
@@ -451,10 +455,12 @@ def resimulate_offspring(
     elite's trains, ``base_raster`` (M, T), which is the record's ``e_raster`` if ``ready``.
     ``e_ctype``, ``e_readin`` are the elite's genome arrays (M, G, G); ``e_rec``,
     ``e_summary``, ``e_raster``, ``tables`` its record (:func:`record_elite`).
-    ``differs[s, n]`` is set to whether the train differs from ``base_raster[n]``. Returns
-    the steps simulated."""
+    ``differs[s, n]`` is set to whether the train differs from ``base_raster[n]`` (with
+    ``ready``, from what the re-simulation reports: the train is the record's but at the
+    steps it wrote). Returns the steps simulated."""
     n_sub, n_neu = which.shape
     ws = workspace(ctype.shape[2] * ctype.shape[3], delays)
+    report = ws[6]
     n_steps = raster.shape[2]
     total = 0
     for n in range(n_neu):  # neuron by neuron: its copies share the elite neuron's record
@@ -492,7 +498,9 @@ def resimulate_offspring(
                 ws,
             )
             total += steps
-            if steps > 0 or changed[s, n, C_READOUT] != ZERO or not ready:
+            if ready and report[0] != 2:  # the record's train but where it was rewritten
+                differs[s, n] = report[0] == 1
+            elif steps > 0 or changed[s, n, C_READOUT] != ZERO or not ready:
                 for t in range(n_steps):
                     if row[t] != base_raster[n, t]:
                         differs[s, n] = True

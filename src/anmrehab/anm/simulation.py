@@ -137,7 +137,11 @@ class Automaton:
         if self.differs.shape != touched.shape:
             self.differs = np.zeros(touched.shape, np.bool_)
         return resimulate_offspring(
-            *genome.arrays(),
+            genome.ctype,
+            genome.map_h,
+            genome.map_v,
+            genome.readin,
+            genome.readout,
             touched,
             changed,
             stale,

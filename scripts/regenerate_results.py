@@ -92,7 +92,11 @@ def main() -> int:
     if unknown:
         ap.error(f"unknown step(s) {unknown}; choose from {', '.join(STEPS)}")
     args.out.mkdir(parents=True, exist_ok=True)
-    cmds = commands(args.out, args.seeds, args.workers)
+    out = args.out.resolve()
+    # relative to the repository where it can be (the commands run there): no machine's
+    # folder names in the committed pages
+    out = out.relative_to(ROOT) if out.is_relative_to(ROOT) else out
+    cmds = commands(out, args.seeds, args.workers)
     walls: dict[str, float] = {}
     t_all = time.perf_counter()
     for step in STEPS:

@@ -193,6 +193,12 @@ def test_plan_writes_every_file_of_every_stage(smoke_plan):
     assert plan["body_frame"]["mirrored_onto_right_arm"] is True
     assert plan["refused_stages"] == [] and plan["accepted_stages"] == [1, 2, 3]
     assert set(plan["limits"]["joints"]) == set(joints.JOINT_NAMES)
+    # where it came from, in every view (as every report page)
+    prov = plan["provenance"]
+    assert prov["version"] == plan["anmrehab_version"] and prov["seeds"] == [smoke_plan[1].seed]
+    assert prov["command"].startswith("anmrehab plan") and prov["machine"]["cores"] >= 1
+    assert 'id="provenance"' in (out / "plan.html").read_text()
+    assert f"seeds: {smoke_plan[1].seed}" in (out / "plan.md").read_text()
     assert {"learn_s", "robot_s", "replay_s", "export_s", "figures_s", "render_s", "html_s"} <= set(
         plan["timings_s"]
     )

@@ -91,6 +91,8 @@ class Plan:
     wall_time_s: float
     settings: dict = field(default_factory=dict)  # what the caller adds: scale, data
     timings: dict = field(default_factory=dict)  # s, by step: learn, robot, replay, …
+    #: Where the plan came from (:class:`anmrehab.provenance.Provenance`), set when written.
+    provenance: object | None = None
 
     @property
     def learner(self) -> str:

@@ -43,6 +43,7 @@ from anmrehab.plan.export.table import EXPORTERS
 from anmrehab.plan.model import Plan
 from anmrehab.plan.views.markdown import plan_markdown
 from anmrehab.plan.views.media import write_media
+from anmrehab.provenance import collect
 
 __all__ = ["EXIT_REFUSED", "write_plan"]
 
@@ -89,6 +90,8 @@ def _write_plan(plan: Plan, out: Path, banner, command: str, figure: bool, media
     t0 = time.perf_counter()
     written: list[Path] = []
     rows = plan.facts
+    if plan.provenance is None:  # version, commit, date, command, machine, seed (every view)
+        plan.provenance = collect(command or "anmrehab plan", seeds=(plan.seed,))
     for j, ps in enumerate(plan.stages, start=1):
         for ex in EXPORTERS:
             if ex.stage is not None:

@@ -27,6 +27,7 @@ def plan_summary(plan: Plan, *, banner: str | None, command: str = "") -> dict:
     return {
         "anmrehab_version": __version__,
         "command": command,
+        "provenance": None if plan.provenance is None else plan.provenance.to_dict(),
         "synthetic": src.synthetic,
         "banner": banner,
         "synthetic_info": src.synthetic_info,

@@ -66,6 +66,8 @@ def plan_markdown(
     out += [f"# Progressive plan: {src.patient}, {src.movement} with the {src.side} arm", ""]
     if command:
         out += [f"Made by `{command}` (anmrehab {__version__}).", ""]
+    if plan.provenance is not None:
+        out += [" · ".join(f"{k}: {v}" for k, v in plan.provenance.items() if k != "command"), ""]
     words = plan_words(plan)
     out += ["## In plain words", ""]
     out += [words[k] for k in ("movement", "stages", "accuracy")]

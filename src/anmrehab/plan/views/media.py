@@ -319,7 +319,7 @@ def write_media(
     written.append(write_bundle(out))
     names = [p.name for p in written] + (files or []) + ["plan.html"]
     page = _page(plan, rows, banner, command, gifs, joints_png, heat, dend, strip, names, note,
-                 index_link)  # fmt: skip
+                 index_link, plan.provenance)  # fmt: skip
     written.append(atomic_write_text(out / "plan.html", page))
     timings["html_s"] = time.perf_counter() - t2
     return written, timings
@@ -333,7 +333,7 @@ STATUS_WORDS = {
 
 
 def _page(plan, rows, banner, command, gifs, joints_png, heat, dend, strip, files, note,
-          index_link) -> str:  # fmt: skip
+          index_link, provenance=None) -> str:  # fmt: skip
     src = plan.source
     words = plan_words(plan)
     header = [
@@ -395,6 +395,7 @@ def _page(plan, rows, banner, command, gifs, joints_png, heat, dend, strip, file
         f"{lim.tolerance_cm:g} cm (mean path error).",
     ] + [f"{k}: {v}" for k, v in lim.sources.items()]
     return plan_page(
+        provenance=provenance,
         title=f"Progressive plan: {src.patient}, {src.movement} with the {src.side} arm",
         banner=banner,
         command=command,

@@ -447,8 +447,10 @@ def _drive(
             if t1 is None:
                 t1 = time.perf_counter()
             elapsed = time.perf_counter() - t0
-            if (done - start >= 2 or done == total) and estimate.due(*timed()):
-                estimate.check(*timed(), total - done)
+            if done - start >= 2 or done == total:
+                secs, n = timed()
+                if estimate.due(secs, done - start):  # at most CALIBRATION_CYCLES in all
+                    estimate.check(secs, n, total - done)
             if progress is not None:
                 progress(
                     done,

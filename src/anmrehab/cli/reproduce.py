@@ -67,7 +67,10 @@ def reproduce_world_command():
     type=click.Choice(["movement_side", "dataset"]),
     default="movement_side",
     show_default=True,
-    help="The learner's fixed bounds: those of each movement and arm, or the whole dataset's.",
+    help="The learner's fixed bounds: those of each movement and arm, or the whole dataset's. "
+    "They are the output range only under the range 'bounds'; with the default range "
+    "(around+in: a box around each cluster's inputs and targets) they change no result "
+    "(docs/reproduction.md, 'The learner's bounds').",
 )
 @executor_options
 @out_option(_OUT)

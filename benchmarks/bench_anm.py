@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import platform
 import time
 
@@ -33,14 +32,7 @@ from anmrehab.anm.genome import random_genome
 from anmrehab.arm.kinematics import workspace_bounds
 from anmrehab.arm.movements import world_trajectory
 from anmrehab.tasks import ArmTask
-
-
-def pin_one_core() -> str:
-    try:
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
-        return "pinned to one core"
-    except (AttributeError, OSError):
-        return "not pinned"
+from pinning import pin_one_core  # benchmarks/pinning.py
 
 
 def kernel_vs_reference(n_ref_neurons: int = 64, repeats: int = 30) -> dict:

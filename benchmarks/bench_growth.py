@@ -51,17 +51,10 @@ from anmrehab import __version__
 from anmrehab.anm import ANM, ANMParams, evolution
 from anmrehab.arm.movements import world_trajectory
 from anmrehab.tasks import ArmTask, resample
+from pinning import pin_one_core  # benchmarks/pinning.py
 
 BASE = {"points": 50, "neurons": 32, "subnets": 8}
 AXES = {"points": (25, 50, 100, 200, 400), "neurons": (16, 32, 64), "subnets": (4, 8, 16)}
-
-
-def pin_one_core() -> str:
-    try:
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
-        return "pinned to one core"
-    except (AttributeError, OSError):
-        return "not pinned"
 
 
 def rows() -> list[dict]:

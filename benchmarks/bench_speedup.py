@@ -54,18 +54,12 @@ import tempfile
 import time
 from pathlib import Path
 
+from pinning import pin_one_core  # benchmarks/pinning.py
+
 ROOT = Path(__file__).resolve().parents[1]
 TASKS = ("arm", "cartesian")
 
 # ----------------------------------------------------------------------------- the child
-
-
-def _pin_one_core() -> str:
-    try:
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
-        return "pinned to one core"
-    except (AttributeError, OSError):
-        return "not pinned"
 
 
 def _task(name: str, settings: str = "earlier"):
@@ -180,7 +174,7 @@ def child(cycles: int, profile: bool, defaults: bool = False) -> dict:
     """One side's measurement (run with that side's ``src`` on ``PYTHONPATH``): every task
     with the earlier settings, and with ``defaults`` also with this side's own defaults
     (keyed ``"<task>/defaults"``)."""
-    pinned = _pin_one_core()
+    pinned = pin_one_core()
     import anmrehab
     from anmrehab.anm import ANM
 
